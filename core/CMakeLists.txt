@@ -1,0 +1,6 @@
+add_library(prunebench_core
+  camera.cc classes.cc config.cc error.cc file_io.cc geometry.cc polyline.cc
+  rng.cc semantic_cloud.cc)
+add_library(prunebench::core ALIAS prunebench_core)
+target_include_directories(prunebench_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(prunebench_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)

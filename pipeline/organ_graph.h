@@ -1,0 +1,37 @@
+// The estimated plant graph from organ instances: skeletons, thickness,
+// parent-child attachment by proximity, nodes ordered along canes, and
+// pruning regions (a spur with its canes).
+#pragma once
+
+#include <vector>
+
+#include "core/config.h"
+#include "pipeline/clustering.h"
+#include "plants/agronomy/plant_graph.h"
+
+namespace pb::pipeline {
+
+struct GraphParams {
+  double attach_distance = 0.003;  // m; a child point this close to a parent point counts
+  double attach_min_share = 0.01;  // share of the child's points that must be that close
+  double slice_length = 0.004;     // m; skeleton slice length along an organ
+  int thickness_segments = 20;     // the grapevine paper's 20 segments per cane
+  double node_min_points = 10;     // fewest points of a node
+
+  template <class A>
+  void Visit(A& a) {
+    a("attach_distance", attach_distance, "child-to-parent point distance that counts as touching (m)",
+      Range{0.0002, 0.05});
+    a("attach_min_share", attach_min_share, "share of child points near the parent to attach",
+      Range{0.0, 1.0});
+    a("slice_length", slice_length, "skeleton slice length (m)", Range{0.001, 0.05});
+    a("thickness_segments", thickness_segments, "segments per cane for thickness", Range{1, 200});
+    a("node_min_points", node_min_points, "fewest points of a node", Range{1, 100000});
+  }
+};
+
+// `thickness_span` is the rules' basal span over which cane thickness is averaged.
+agronomy::PlantGraph BuildOrganGraph(const std::vector<Instance>& instances,
+                                     const GraphParams& params, double thickness_span);
+
+}  // namespace pb::pipeline

@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(plants)
+add_subdirectory(sim)
+add_subdirectory(pipeline)
+add_subdirectory(eval)
+add_subdirectory(bench)
