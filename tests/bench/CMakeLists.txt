@@ -1,1 +1,8 @@
-# benchmarks
+# Google Benchmark binaries; run with --benchmark_format=json for the nightly
+# comparison. One binary per layer keeps heavy headers apart.
+add_executable(bench_grow grow_bench.cc)
+target_link_libraries(bench_grow PRIVATE prunebench::plants benchmark::benchmark_main)
+add_executable(bench_render render_bench.cc)
+target_link_libraries(bench_render PRIVATE prunebench::sim prunebench::plants benchmark::benchmark_main)
+add_executable(bench_pipeline fusion_bench.cc)
+target_link_libraries(bench_pipeline PRIVATE prunebench::pipeline benchmark::benchmark_main)

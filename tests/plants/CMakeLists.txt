@@ -1,1 +1,1 @@
-# tests for plants
+# tests for plants (owned by the plants work)
