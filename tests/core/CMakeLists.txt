@@ -1,1 +1,3 @@
-# core tests (being written)
+pb_add_test(core_test
+  SOURCES config_test.cc rng_test.cc polyline_test.cc file_io_test.cc
+  LIBS prunebench::core)
