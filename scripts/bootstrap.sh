@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake git pkg-config
+  build-essential cmake git pkg-config python3
   libeigen3-dev libopencv-dev libpcl-dev libosmesa6-dev libembree-dev
   libbullet-dev libmujoco-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev

@@ -4,6 +4,6 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/bootstrap.sh"
-"$root/scripts/build.sh" >/dev/null || "$root/scripts/build.sh"
+"$root/scripts/build.sh"
 cd "$root"
 exec "$root/build/prunebench" run "$@"
