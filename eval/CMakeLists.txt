@@ -1,1 +1,14 @@
-# eval
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(prunebench_eval
+  compare.cc experiment.cc figures.cc matching.cc metrics.cc report.cc)
+add_library(prunebench::eval ALIAS prunebench_eval)
+target_link_libraries(prunebench_eval
+  PUBLIC prunebench::core prunebench::plants prunebench::sim prunebench::pipeline
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(prunebench_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(prunebench_eval PRIVATE
+  PB_GIT_REV="${PB_GIT_REV}" PB_VERSION="${PROJECT_VERSION}")
+
+add_executable(prunebench main.cc)
+target_link_libraries(prunebench PRIVATE prunebench::eval CLI11::CLI11)

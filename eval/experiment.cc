@@ -1,0 +1,74 @@
+#include "eval/experiment.h"
+
+#include <chrono>
+
+#include "core/rng.h"
+#include "eval/figures.h"
+#include "sim/dataset.h"
+#include "sim/renderer.h"
+
+namespace pb::eval {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
+                         const std::filesystem::path& figure_dir) {
+  using Clock = std::chrono::steady_clock;
+  EpisodeResult ep;
+  ep.index = index;
+  ep.plant_seed = DeriveSeed(config.seed, uint64_t(index), "plant");
+
+  auto t0 = Clock::now();
+  const plants::PlantModel plant =
+      plants::GrowGrapevine(config.plant.grapevine, config.rules, ep.plant_seed);
+  ep.timing_s["grow"] = Seconds(t0);
+  ep.regions = int(plant.regions.size());
+
+  t0 = Clock::now();
+  const sim::Scene scene = sim::AssembleScene(config.scene, plant);
+  const sim::EmbreeRenderer renderer(scene);
+  std::vector<Vec3> targets;
+  for (const auto& region : plant.regions) targets.push_back(region.anchor);
+  const auto trajectory = sim::MakeTrajectory(config.trajectory, targets);
+  const CameraIntrinsics camera = config.camera.Intrinsics();
+  const sim::Dataset dataset = sim::RenderIdealDataset(renderer, camera, trajectory);
+  ep.timing_s["render"] = Seconds(t0);
+  ep.frames = int(dataset.sensors.frames.size());
+
+  t0 = Clock::now();
+  const pipeline::PipelineResult result =
+      pipeline::RunPipeline(dataset.sensors, config.pipeline, config.rules);
+  ep.timing_s["pipeline"] = Seconds(t0);
+  ep.fused_points = result.cloud.size();
+  ep.instances = int(result.instances.size());
+
+  t0 = Clock::now();
+  ep.score = ScoreCuts(plant, result.cuts, config.eval);
+  ep.metrics = ComputeMetrics(ep.score, config.eval);
+  if (!figure_dir.empty())
+    WriteEpisodeFigure(figure_dir / ("episode_" + std::to_string(index) + ".png"), plant,
+                       result.cloud, result.cuts, config.eval.headline_gate_mm * 1e-3);
+  ep.timing_s["eval"] = Seconds(t0);
+  return ep;
+}
+
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::filesystem::path& figure_dir,
+                               const ProgressFn& progress) {
+  ExperimentResult out;
+  std::vector<CutScore> scores;
+  for (int i = 0; i < config.episodes; ++i) {
+    out.episodes.push_back(RunEpisode(config, i, figure_dir));
+    scores.push_back(out.episodes.back().score);
+    for (const auto& [k, v] : out.episodes.back().timing_s) out.timing_s[k] += v;
+    if (progress) progress(i + 1, config.episodes, out.episodes.back());
+  }
+  out.metrics = ComputeMetrics(Combine(scores), config.eval);
+  return out;
+}
+
+}  // namespace pb::eval

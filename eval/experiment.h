@@ -1,0 +1,88 @@
+// An experiment: a set of seeded episodes (grow -> render -> pipeline ->
+// score) described by one YAML file plus key=value overrides.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "eval/metrics.h"
+#include "pipeline/pipeline.h"
+#include "plants/agronomy/spur_pruning.h"
+#include "plants/grapevine.h"
+#include "sim/camera.h"
+#include "sim/scene.h"
+#include "sim/trajectory.h"
+
+namespace pb::eval {
+
+struct PlantSpec {
+  std::string species = "grapevine";
+  plants::GrapevineParams grapevine;
+
+  template <class A>
+  void Visit(A& a) {
+    a("species", species, "plant species", Choices{"grapevine"});
+    a("grapevine", grapevine, "grapevine generator");
+  }
+};
+
+struct ExperimentConfig {
+  std::string name = "default";
+  uint64_t seed = 1;
+  int episodes = 3;
+  PlantSpec plant;
+  agronomy::SpurPruningParams rules;  // shared by the ground truth and the pipeline
+  sim::SceneParams scene;
+  sim::CameraParams camera;
+  sim::TrajectoryParams trajectory;
+  pipeline::PipelineParams pipeline;
+  EvalParams eval;
+
+  template <class A>
+  void Visit(A& a) {
+    a("name", name, "experiment name (used in the output folder name)");
+    a("seed", seed, "root seed; every component's stream derives from it");
+    a("episodes", episodes, "number of episodes (one plant each)", Range{1, 100000});
+    a("plant", plant, "plant generator");
+    a("rules", rules, "pruning rules, for the ground truth and the pipeline alike");
+    a("scene", scene, "scene assembly");
+    a("camera", camera, "camera");
+    a("trajectory", trajectory, "scan trajectory");
+    a("pipeline", pipeline, "perception and pruning pipeline");
+    a("eval", eval, "scoring");
+  }
+};
+
+struct EpisodeResult {
+  int index = 0;
+  uint64_t plant_seed = 0;
+  int regions = 0;
+  int frames = 0;
+  size_t fused_points = 0;
+  int instances = 0;
+  CutScore score;
+  Metrics metrics;
+  std::map<std::string, double> timing_s;  // grow, render, pipeline, eval
+};
+
+struct ExperimentResult {
+  std::vector<EpisodeResult> episodes;
+  Metrics metrics;  // over all episodes (counts summed, errors pooled)
+  std::map<std::string, double> timing_s;
+};
+
+// Called after each episode with (episodes done, total, the episode).
+using ProgressFn = std::function<void(int, int, const EpisodeResult&)>;
+
+// Runs one episode; `figure_dir`, when not empty, receives a picture of it.
+EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
+                         const std::filesystem::path& figure_dir);
+ExperimentResult RunExperiment(const ExperimentConfig& config, const std::filesystem::path& figure_dir,
+                               const ProgressFn& progress);
+
+}  // namespace pb::eval

@@ -1,0 +1,280 @@
+// prunebench: the command-line program (DESIGN.md section 4).
+// Exit codes: 0 success, 1 regression (compare), 2 usage or input error,
+// 3 internal error.
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "eval/compare.h"
+#include "eval/experiment.h"
+#include "eval/metrics.h"
+#include "eval/report.h"
+#include "plants/grapevine.h"
+#include "plants/plant_model.h"
+
+namespace fs = std::filesystem;
+
+namespace pb::eval {
+namespace {
+
+constexpr int kExitRegression = 1;
+constexpr int kExitInput = 2;
+constexpr const char* kDefaultExperiment = "scenes/experiments/default.yaml";
+
+// Splits positional words into one optional file and key=value overrides.
+void SplitArgs(const std::vector<std::string>& args, std::string* file,
+               std::vector<std::string>* overrides, const std::string& what) {
+  for (const auto& a : args) {
+    if (a.find('=') != std::string::npos) {
+      overrides->push_back(a);
+    } else if (file->empty()) {
+      *file = a;
+    } else {
+      throw InputError("unexpected argument '" + a + "' (" + what + " already given as '" + *file +
+                       "'; overrides take the form key=value)");
+    }
+  }
+}
+
+std::string UtcStamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+// Prepares an empty output folder: refuses to overwrite a non-empty one.
+void RequireFreshDir(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec))
+    throw InputError(dir.string() + ": output folder exists and is not empty");
+}
+
+// Moves a completed staging folder into place.
+void Publish(const fs::path& staging, const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) fs::remove(dir, ec);  // empty, checked before
+  fs::rename(staging, dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot move results into place: " + ec.message());
+}
+
+int Run(const std::vector<std::string>& args, const std::string& out_arg) {
+  std::string file;
+  std::vector<std::string> overrides;
+  SplitArgs(args, &file, &overrides, "the experiment");
+  if (file.empty()) file = kDefaultExperiment;
+  ConfigDocument doc;
+  const ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides, &doc);
+  const std::string resolved = ToYaml(config);
+
+  fs::path dir = out_arg.empty() ? fs::path("results/runs") / (UtcStamp() + "-" + config.name) : fs::path(out_arg);
+  if (out_arg.empty())
+    for (int k = 2; fs::exists(dir); ++k)
+      dir = fs::path("results/runs") / (UtcStamp() + "-" + config.name + "-" + std::to_string(k));
+  RequireFreshDir(dir);
+  const fs::path staging = dir.string() + ".partial";
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging / "figures");
+
+  std::cerr << "prunebench: experiment '" << config.name << "' from " << file << ", " << config.episodes
+            << " episode(s), seed " << config.seed << "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  ExperimentResult result;
+  try {
+    result = RunExperiment(config, staging / "figures", [&](int done, int total, const EpisodeResult& e) {
+      char line[256];
+      std::snprintf(line, sizeof(line),
+                    "  [%d/%d] episode %d (plant seed %llu): %d regions, %d frames, %zu points, "
+                    "%d/%d true cuts found, %d proposed  (%.1f s)\n",
+                    done, total, e.index, static_cast<unsigned long long>(e.plant_seed), e.regions,
+                    e.frames, e.fused_points, e.score.headline_matches, e.score.truth_cuts,
+                    e.score.pred_cuts,
+                    e.timing_s.at("grow") + e.timing_s.at("render") + e.timing_s.at("pipeline") +
+                        e.timing_s.at("eval"));
+      std::cerr << line << std::flush;
+    });
+    WriteRunFiles(staging, config, result, resolved);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  Publish(staging, dir);
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\n" << HeadlineTable(result.metrics);
+  std::printf("\n%d episodes in %.1f s; results in %s\n", int(result.episodes.size()), total_s,
+              dir.string().c_str());
+  return 0;
+}
+
+// `grow grapevine` parameters: the generator's keys at the top level, the
+// rules for its ground-truth cuts under `rules.`.
+struct GrowConfig {
+  plants::GrapevineParams vine;
+  agronomy::SpurPruningParams rules;
+  template <class A>
+  void Visit(A& a) {
+    vine.Visit(a);
+    a("rules", rules, "pruning rules for the ground-truth cuts");
+  }
+  void Validate() const { vine.Validate(); }
+};
+
+int Grow(const std::string& species, uint64_t seed, const std::vector<std::string>& args,
+         const std::string& out) {
+  if (species == "pepper")
+    throw InputError("grow pepper: the sweet pepper generator is not available yet (issue 4)");
+  if (species != "grapevine")
+    throw InputError("grow: unknown species '" + species + "', expected grapevine or pepper");
+  std::string file;
+  std::vector<std::string> overrides;
+  SplitArgs(args, &file, &overrides, "a parameter file");
+  const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
+  RequireFreshDir(out);
+  const plants::PlantModel plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed);
+  const fs::path staging = out + ".partial";
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging);
+  try {
+    WriteFileAtomic(staging / "plant.json", DumpJson(plants::PlantToJson(plant)));
+    plants::WritePlantPly(staging / "plant.ply", plant);
+    plants::WritePlantObj(staging / "plant.obj", plant);
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  Publish(staging, out);
+  std::printf("grapevine seed %llu: %zu organs, %zu pruning regions, %zu cuts -> %s\n",
+              static_cast<unsigned long long>(seed), plant.organs.size(), plant.regions.size(),
+              plant.cuts.size(), out.c_str());
+  return 0;
+}
+
+std::vector<agronomy::Cut> ReadCutsFile(const std::string& path) {
+  const Json j = ReadJsonFile(path);
+  if (j.is_array()) return agronomy::CutsFromJson(j, path);
+  if (j.is_object() && j.contains("cuts")) return agronomy::CutsFromJson(j["cuts"], path);
+  throw InputError(path + ": expected a list of cuts or an object with \"cuts\"");
+}
+
+int Eval(const std::string& truth_path, const std::string& pred_path, const std::string& out) {
+  const plants::PlantModel truth = plants::ReadPlantJson(truth_path);
+  const std::vector<agronomy::Cut> pred = ReadCutsFile(pred_path);
+  const EvalParams params;
+  const Metrics m = ComputeMetrics(ScoreCuts(truth, pred, params), params);
+  Json j;
+  j["schema"] = "prunebench.eval/1";
+  j["truth"] = truth_path;
+  j["pred"] = pred_path;
+  j["metrics"] = Json::object();
+  for (const auto& [k, v] : m) j["metrics"][k] = v;
+  const std::string text = DumpJson(j);
+  if (!out.empty()) {
+    fs::create_directories(out);
+    WriteFileAtomic(fs::path(out) / "metrics.json", text);
+  }
+  std::cout << text;
+  return 0;
+}
+
+int Compare(const std::string& base_path, const std::string& cur_path, const std::string& tol_path) {
+  const Tolerances tol = tol_path.empty() ? Tolerances{} : Tolerances::Load(tol_path);
+  const Comparison c = CompareSummaries(ReadJsonFile(base_path), ReadJsonFile(cur_path), tol,
+                                        base_path, cur_path);
+  std::cout << FormatComparison(c);
+  return c.regressed() ? kExitRegression : 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"prunebench: grow plants, render them through simulated RGB-D cameras, run the "
+               "pruning pipeline and score its cuts"};
+  app.set_version_flag("--version", VersionString());
+  app.require_subcommand(1);
+
+  std::vector<std::string> run_args;
+  std::string run_out;
+  auto* run = app.add_subcommand("run", "run an experiment (default: " + std::string(kDefaultExperiment) + ")");
+  run->add_option("args", run_args, "[EXPERIMENT.yaml] [key=value ...]");
+  run->add_option("--out", run_out, "output folder (default results/runs/<UTC time>-<name>/)");
+
+  std::string species;
+  uint64_t seed = 1;
+  std::vector<std::string> grow_args;
+  std::string grow_out;
+  auto* grow = app.add_subcommand("grow", "grow one plant and write plant.json, plant.ply, plant.obj");
+  grow->add_option("species", species, "grapevine | pepper")->required();
+  grow->add_option("args", grow_args, "[PARAMS.yaml] [key=value ...] (generator parameters)");
+  grow->add_option("--seed", seed, "generator seed");
+  grow->add_option("--out", grow_out, "output folder")->required();
+
+  auto* render = app.add_subcommand("render", "render a scene to a dataset (arrives with issue 5)");
+  render->allow_extras();
+  auto* pipe = app.add_subcommand("pipeline", "run the pipeline on a dataset (arrives with issue 5)");
+  pipe->allow_extras();
+
+  std::string truth_path, pred_path, eval_out;
+  auto* ev = app.add_subcommand("eval", "score proposed cuts against a plant's ground truth");
+  ev->add_option("--truth", truth_path, "plant.json")->required();
+  ev->add_option("--pred", pred_path, "cuts.json")->required();
+  ev->add_option("--out", eval_out, "folder for metrics.json");
+
+  std::string base_path, cur_path, tol_path;
+  auto* cmp = app.add_subcommand("compare", "compare two summary.json files; exit 1 on regression");
+  cmp->add_option("baseline", base_path, "BASELINE summary.json")->required();
+  cmp->add_option("current", cur_path, "CURRENT summary.json")->required();
+  cmp->add_option("--tolerances", tol_path, "YAML/JSON tolerances file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitInput;
+  }
+
+  if (*run) return Run(run_args, run_out);
+  if (*grow) return Grow(species, seed, grow_args, grow_out);
+  if (*render || *pipe)
+    throw InputError(std::string(*render ? "render" : "pipeline") +
+                     ": not available yet; the on-disk dataset arrives with the sensor issue (#5). "
+                     "`prunebench run` renders and runs the pipeline in memory.");
+  if (*ev) return Eval(truth_path, pred_path, eval_out);
+  if (*cmp) return Compare(base_path, cur_path, tol_path);
+  return kExitInput;
+}
+
+}  // namespace
+}  // namespace pb::eval
+
+int main(int argc, char** argv) {
+  try {
+    return pb::eval::Main(argc, argv);
+  } catch (const pb::InputError& e) {
+    std::cerr << "prunebench: error: " << e.what() << "\n";
+    return 2;
+  } catch (const pb::InternalError& e) {
+    std::cerr << "prunebench: internal error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "prunebench: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

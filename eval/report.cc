@@ -1,0 +1,139 @@
+#include "eval/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace pb::eval {
+namespace {
+
+std::string Num(double v, int digits = 4) {
+  if (std::isnan(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string Cell(double v, int digits) {
+  const std::string s = Num(v, digits);
+  return s.empty() ? "n/a" : s;
+}
+
+const char* const kHeadline[] = {"cut_precision",       "cut_recall",       "cut_f1",
+                                 "cut_error_mm_median", "cut_error_mm_p95", "cut_type_accuracy",
+                                 "cut_in_interval_rate"};
+
+double Get(const Metrics& m, const std::string& key) {
+  const auto it = m.find(key);
+  return it == m.end() ? std::nan("") : it->second;
+}
+
+}  // namespace
+
+std::string GitRevision() { return PB_GIT_REV; }
+std::string VersionString() { return std::string("prunebench ") + PB_VERSION + " (git " + PB_GIT_REV + ")"; }
+
+Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result) {
+  Json j;
+  j["schema"] = kSummarySchema;
+  j["experiment"] = config.name;
+  j["git"] = GitRevision();
+  j["seed"] = config.seed;
+  j["episodes"] = int(result.episodes.size());
+  Json metrics = Json::object();
+  for (const auto& [k, v] : result.metrics) metrics[k] = v;  // NaN dumps as null
+  j["metrics"] = metrics;
+  Json timing = Json::object();
+  for (const auto& [k, v] : result.timing_s) timing[k] = std::round(v * 1e4) / 1e4;
+  j["timing_s"] = timing;
+  return j;
+}
+
+std::string EpisodesCsv(const ExperimentResult& result) {
+  std::ostringstream os;
+  os << "episode,plant_seed,regions,frames,fused_points,instances,truth_cuts,proposed_cuts,"
+        "cut_precision,cut_recall,cut_f1,cut_error_mm_median,cut_type_accuracy\n";
+  for (const auto& e : result.episodes) {
+    os << e.index << ',' << e.plant_seed << ',' << e.regions << ',' << e.frames << ','
+       << e.fused_points << ',' << e.instances << ',' << e.score.truth_cuts << ','
+       << e.score.pred_cuts << ',' << Num(Get(e.metrics, "cut_precision")) << ','
+       << Num(Get(e.metrics, "cut_recall")) << ',' << Num(Get(e.metrics, "cut_f1")) << ','
+       << Num(Get(e.metrics, "cut_error_mm_median"), 3) << ','
+       << Num(Get(e.metrics, "cut_type_accuracy")) << '\n';
+  }
+  return os.str();
+}
+
+std::string TimingsCsv(const ExperimentResult& result) {
+  std::ostringstream os;
+  os << "episode,grow_s,render_s,pipeline_s,eval_s\n";
+  for (const auto& e : result.episodes) {
+    auto t = [&](const char* k) { return Num(e.timing_s.count(k) ? e.timing_s.at(k) : 0.0, 4); };
+    os << e.index << ',' << t("grow") << ',' << t("render") << ',' << t("pipeline") << ','
+       << t("eval") << '\n';
+  }
+  return os.str();
+}
+
+std::string HeadlineTable(const Metrics& m) {
+  std::ostringstream os;
+  char line[128];
+  std::snprintf(line, sizeof(line), "  %-24s %10s\n", "metric", "value");
+  os << line;
+  for (const char* key : kHeadline) {
+    const bool mm = std::string(key).find("_mm") != std::string::npos;
+    std::snprintf(line, sizeof(line), "  %-24s %10s\n", key, Cell(Get(m, key), mm ? 2 : 3).c_str());
+    os << line;
+  }
+  std::snprintf(line, sizeof(line), "  %-24s %10d\n", "truth_cuts", int(Get(m, "truth_cuts")));
+  os << line;
+  std::snprintf(line, sizeof(line), "  %-24s %10d\n", "proposed_cuts", int(Get(m, "proposed_cuts")));
+  os << line;
+  return os.str();
+}
+
+std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result) {
+  std::ostringstream os;
+  os << "# prunebench run: " << config.name << "\n\n";
+  os << "- " << VersionString() << "\n- root seed " << config.seed << ", " << result.episodes.size()
+     << " episodes, species " << config.plant.species << ", camera " << config.camera.preset << " "
+     << config.camera.width << "x" << config.camera.height << ", trajectory "
+     << config.trajectory.type << "\n- resolved configuration: `config.resolved.yaml`\n\n";
+  os << "## Headline metrics\n\n| metric | value |\n|---|---|\n";
+  for (const char* key : kHeadline) os << "| " << key << " | " << Cell(Get(result.metrics, key), 3) << " |\n";
+  os << "\n## Cut detection by gate\n\n| gate | precision | recall | F1 |\n|---|---|---|---|\n";
+  for (double g : config.eval.gates_mm) {
+    std::string suffix = FormatDouble(g);
+    if (suffix.size() > 2 && suffix.substr(suffix.size() - 2) == ".0") suffix.resize(suffix.size() - 2);
+    suffix += "mm";
+    os << "| " << FormatDouble(g) << " mm | " << Cell(Get(result.metrics, "cut_precision_" + suffix), 3)
+       << " | " << Cell(Get(result.metrics, "cut_recall_" + suffix), 3) << " | "
+       << Cell(Get(result.metrics, "cut_f1_" + suffix), 3) << " |\n";
+  }
+  os << "\n## Episodes\n\n| episode | plant seed | regions | frames | fused points | truth cuts | "
+        "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& e : result.episodes) {
+    os << "| " << e.index << " | " << e.plant_seed << " | " << e.regions << " | " << e.frames << " | "
+       << e.fused_points << " | " << e.score.truth_cuts << " | " << e.score.pred_cuts << " | "
+       << Cell(Get(e.metrics, "cut_precision"), 3) << " | " << Cell(Get(e.metrics, "cut_recall"), 3)
+       << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
+       << "](figures/episode_" << e.index << ".png) |\n";
+  }
+  os << "\n## Metric definitions\n\n";
+  for (const auto& [name, def] : MetricDefinitions(config.eval)) os << "- `" << name << "`: " << def << "\n";
+  os << "\nTotals and rates are over all episodes (counts summed, errors pooled).\n";
+  os << "\n## Timing (s, all episodes)\n\n| stage | s |\n|---|---|\n";
+  for (const auto& [k, v] : result.timing_s) os << "| " << k << " | " << Num(v, 2) << " |\n";
+  return os.str();
+}
+
+void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& config,
+                   const ExperimentResult& result, const std::string& resolved_yaml) {
+  WriteFileAtomic(dir / "config.resolved.yaml", resolved_yaml);
+  WriteFileAtomic(dir / "summary.json", DumpJson(SummaryJson(config, result)));
+  WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(result));
+  WriteFileAtomic(dir / "timings.csv", TimingsCsv(result));
+  WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result));
+}
+
+}  // namespace pb::eval

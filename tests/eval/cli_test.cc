@@ -1,0 +1,153 @@
+// Black-box tests of the prunebench program: exit codes, messages, outputs.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/file_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Run(const std::string& args) {
+  const std::string cmd = std::string(PB_BINARY_DIR) + "/eval/prunebench " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pb_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string Out(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpAndVersion) {
+  EXPECT_EQ(Run("--help").code, 0);
+  const Result v = Run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.output.find("prunebench 0.1.0"), std::string::npos) << v.output;
+  EXPECT_EQ(Run("").code, 2);
+  EXPECT_EQ(Run("frobnicate").code, 2);
+}
+
+TEST_F(Cli, UnknownKeyInExperimentFile) {
+  const std::string exp = Write("exp.yaml", "name: t\nepisodes: 1\ntrajectory:\n  view_per_region: 3\n");
+  const Result r = Run("run " + exp + " --out " + Out("run"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(exp + ":4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'trajectory.views_per_region'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Out("run")));
+  EXPECT_FALSE(fs::exists(Out("run.partial")));
+}
+
+TEST_F(Cli, MalformedYamlNamesLine) {
+  const std::string exp = Write("bad.yaml", "name: t\nepisodes: [1\n");
+  const Result r = Run("run " + exp + " --out " + Out("run"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(exp + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("malformed YAML"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Out("run")));
+}
+
+TEST_F(Cli, MissingExperimentFile) {
+  const Result r = Run("run /nonexistent/experiment.yaml --out " + Out("run"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/experiment.yaml: file not found"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, OutOfRangeAndUnknownOverride) {
+  Result r = Run("run scenes/experiments/smoke.yaml trajectory.distance=-1 --out " + Out("run"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("trajectory.distance = -1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("out of range"), std::string::npos) << r.output;
+  r = Run("run scenes/experiments/smoke.yaml camera.widht=320 --out " + Out("run"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("did you mean 'camera.width'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Out("run")));
+}
+
+TEST_F(Cli, CompareAndEvalRejectMalformedJson) {
+  const std::string bad = Write("bad.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\n");
+  const std::string good =
+      Write("good.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.9}}");
+  Result r = Run("compare " + good + " " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(bad + ":2: not valid JSON"), std::string::npos) << r.output;
+  r = Run("eval --truth " + bad + " --pred " + good);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not valid JSON"), std::string::npos) << r.output;
+  r = Run("compare " + good + " " + Write("notsummary.json", "[1, 2]"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("not a prunebench summary"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, CompareExitCodes) {
+  const std::string base =
+      Write("base.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.95, \"cut_error_mm_median\": 2.0}}");
+  const std::string worse =
+      Write("worse.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.90, \"cut_error_mm_median\": 2.0}}");
+  EXPECT_EQ(Run("compare " + base + " " + base).code, 0);
+  const Result r = Run("compare " + base + " " + worse);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("regressed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("cut_recall"), std::string::npos) << r.output;
+  const std::string tol = Write("tol.yaml", "metrics:\n  cut_recall: {abs: 0.1}\n");
+  EXPECT_EQ(Run("compare " + base + " " + worse + " --tolerances " + tol).code, 0);
+  const std::string bad_tol = Write("badtol.yaml", "rates: {absolute: 0.1}\n");
+  const Result t = Run("compare " + base + " " + worse + " --tolerances " + bad_tol);
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.output.find("did you mean 'rates.abs'"), std::string::npos) << t.output;
+}
+
+TEST_F(Cli, GrowIsDeterministicAndValidates) {
+  ASSERT_EQ(Run("grow grapevine --seed 4 --out " + Out("a")).code, 0);
+  ASSERT_EQ(Run("grow grapevine --seed 4 --out " + Out("b")).code, 0);
+  ASSERT_EQ(Run("grow grapevine --seed 5 --out " + Out("c")).code, 0);
+  const std::string a = pb::ReadTextFile(Out("a") + "/plant.json");
+  EXPECT_EQ(a, pb::ReadTextFile(Out("b") + "/plant.json"));
+  EXPECT_NE(a, pb::ReadTextFile(Out("c") + "/plant.json"));
+  EXPECT_TRUE(fs::exists(Out("a") + "/plant.ply"));
+  EXPECT_TRUE(fs::exists(Out("a") + "/plant.obj"));
+  const Result r = Run("grow grapevine --seed 4 cane_length_min=0.9 --out " + Out("d"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cane_length_min"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Out("d")));
+  // The written truth scores perfectly against its own cuts.
+  const Json cuts = pb::ReadJsonFile(Out("a") + "/plant.json")["cuts"];
+  const std::string pred = Write("pred.json", cuts.dump());
+  const Result e = Run("eval --truth " + Out("a") + "/plant.json --pred " + pred);
+  EXPECT_EQ(e.code, 0) << e.output;
+  const Json m = pb::ParseJson(e.output, "eval output")["metrics"];
+  EXPECT_DOUBLE_EQ(m["cut_recall"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(m["cut_precision"].get<double>(), 1.0);
+}
+
+}  // namespace

@@ -1,0 +1,40 @@
+// The whole path once: grow -> render -> pipeline -> score, as `prunebench
+// run` does it. With ideal sensors and true poses, cuts must be near perfect.
+#include <gtest/gtest.h>
+
+#include "eval/experiment.h"
+#include "eval/report.h"
+
+namespace pb::eval {
+namespace {
+
+ExperimentConfig SmallConfig(uint64_t seed) {
+  return LoadConfig<ExperimentConfig>(std::string(PB_SOURCE_DIR) + "/scenes/experiments/smoke.yaml",
+                                      {"seed=" + std::to_string(seed)});
+}
+
+TEST(EndToEnd, IdealSensorsGiveNearPerfectCuts) {
+  const ExperimentConfig config = SmallConfig(11);
+  const ExperimentResult r = RunExperiment(config, "", nullptr);
+  const Metrics& m = r.metrics;
+  EXPECT_GE(m.at("cut_precision"), 0.95);
+  EXPECT_GE(m.at("cut_recall"), 0.95);
+  EXPECT_LE(m.at("cut_error_mm_median"), 3.0);
+  EXPECT_GE(m.at("cut_type_accuracy"), 0.95);
+  EXPECT_GT(m.at("truth_cuts"), 10);
+}
+
+TEST(EndToEnd, SameSeedSameBytesOtherSeedOtherPlants) {
+  const ExperimentConfig config = SmallConfig(3);
+  const ExperimentResult a = RunExperiment(config, "", nullptr);
+  const ExperimentResult b = RunExperiment(config, "", nullptr);
+  EXPECT_EQ(EpisodesCsv(a), EpisodesCsv(b));
+  EXPECT_EQ(SummaryJson(config, a)["metrics"].dump(), SummaryJson(config, b)["metrics"].dump());
+  const ExperimentConfig other = SmallConfig(4);
+  const ExperimentResult c = RunExperiment(other, "", nullptr);
+  EXPECT_NE(a.episodes[0].plant_seed, c.episodes[0].plant_seed);
+  EXPECT_NE(EpisodesCsv(a), EpisodesCsv(c));
+}
+
+}  // namespace
+}  // namespace pb::eval

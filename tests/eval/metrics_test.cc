@@ -1,0 +1,105 @@
+#include "eval/metrics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "eval/compare.h"
+
+namespace pb::eval {
+namespace {
+
+plants::PlantModel OneCanePlant() {
+  plants::PlantModel p;
+  plants::Organ cane;
+  cane.id = 0;
+  cane.cls = SemanticClass::kCane;
+  for (int i = 0; i <= 10; ++i) cane.skeleton.push_back({0, 0, 0.01 * i, 0.004});
+  p.organs.push_back(cane);
+  for (int k = 0; k < 4; ++k) {
+    agronomy::Cut c;
+    c.id = k;
+    c.organ = 0;
+    c.type = k == 0 ? agronomy::CutType::kBaseBud : agronomy::CutType::kSpur;
+    c.s = 0.02 * k + 0.01;
+    c.position = {0, 0, c.s};
+    c.valid_s0 = c.s - 0.005;
+    c.valid_s1 = c.s + 0.005;
+    p.cuts.push_back(c);
+  }
+  return p;
+}
+
+TEST(Metrics, PrecisionRecallErrorsAndTypes) {
+  const plants::PlantModel truth = OneCanePlant();
+  std::vector<agronomy::Cut> pred;
+  auto add = [&](Vec3 p, agronomy::CutType t) {
+    agronomy::Cut c;
+    c.position = p;
+    c.type = t;
+    pred.push_back(c);
+  };
+  add({0, 0.001, 0.010}, agronomy::CutType::kBaseBud);  // 1 mm off, in interval
+  add({0, 0, 0.037}, agronomy::CutType::kBaseBud);      // 7 mm along, wrong type, outside interval
+  add({0, 0, 0.085}, agronomy::CutType::kSpur);         // 15 mm off: only at 20 mm
+  add({0.5, 0, 0}, agronomy::CutType::kSpur);           // false positive
+  const EvalParams params;
+  const Metrics m = ComputeMetrics(ScoreCuts(truth, pred, params), params);
+  EXPECT_DOUBLE_EQ(m.at("cut_precision_5mm"), 1.0 / 4);
+  EXPECT_DOUBLE_EQ(m.at("cut_recall_10mm"), 2.0 / 4);
+  EXPECT_DOUBLE_EQ(m.at("cut_precision"), 2.0 / 4);
+  EXPECT_DOUBLE_EQ(m.at("cut_recall_20mm"), 3.0 / 4);
+  EXPECT_DOUBLE_EQ(m.at("cut_f1"), 0.5);
+  EXPECT_NEAR(m.at("cut_error_mm_median"), 7.0, 1e-9);
+  EXPECT_DOUBLE_EQ(m.at("cut_type_accuracy"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("cut_in_interval_rate"), 0.5);
+  EXPECT_EQ(m.at("truth_cuts"), 4);
+}
+
+TEST(Metrics, NoProposals) {
+  const EvalParams params;
+  const Metrics m = ComputeMetrics(ScoreCuts(OneCanePlant(), {}, params), params);
+  EXPECT_EQ(m.at("cut_precision"), 0.0);
+  EXPECT_EQ(m.at("cut_recall"), 0.0);
+  EXPECT_TRUE(std::isnan(m.at("cut_error_mm_median")));
+}
+
+TEST(Metrics, QuantileInterpolates) {
+  EXPECT_DOUBLE_EQ(Quantile({4, 1, 3, 2}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4, 5}, 0.95), 4.8);
+}
+
+Json Summary(double recall, double err) {
+  Json j;
+  j["schema"] = "prunebench.summary/1";
+  j["metrics"]["cut_recall"] = recall;
+  j["metrics"]["cut_error_mm_median"] = err;
+  j["metrics"]["truth_cuts"] = 10;
+  return j;
+}
+
+TEST(Compare, RegressionsByDirectionAndTolerance) {
+  const Tolerances tol;  // rates 0.005 abs, errors 5 % rel
+  EXPECT_FALSE(CompareSummaries(Summary(0.95, 3.0), Summary(0.947, 3.1), tol, "a", "b").regressed());
+  const Comparison c = CompareSummaries(Summary(0.95, 3.0), Summary(0.90, 3.5), tol, "a", "b");
+  EXPECT_TRUE(c.regressed());
+  int regressed = 0;
+  for (const auto& x : c.changes) regressed += x.verdict == "regressed";
+  EXPECT_EQ(regressed, 2);
+  EXPECT_NE(FormatComparison(c).find("cut_recall"), std::string::npos);
+  // Better numbers never regress.
+  EXPECT_FALSE(CompareSummaries(Summary(0.9, 3.0), Summary(1.0, 1.0), tol, "a", "b").regressed());
+}
+
+TEST(Compare, MissingMetricRegresses) {
+  Json cur = Summary(0.95, 3.0);
+  cur["metrics"].erase("cut_recall");
+  EXPECT_TRUE(CompareSummaries(Summary(0.95, 3.0), cur, Tolerances{}, "a", "b").regressed());
+}
+
+TEST(Compare, RejectsNonSummary) {
+  EXPECT_THROW(CompareSummaries(Json::object(), Summary(1, 1), Tolerances{}, "a", "b"), InputError);
+}
+
+}  // namespace
+}  // namespace pb::eval
