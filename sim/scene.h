@@ -55,7 +55,10 @@ struct SceneParams {
   }
 };
 
-// Turns a plant into primitives and adds the trellis and the ground.
+// Turns a plant into primitives and adds the trellis and the ground: tubular
+// organs become tubes, nodes a sphere plus a bud sphere (instance organ id + 1);
+// the cordon wire runs along x under the lowest near-horizontal stretch of the
+// cordon arms; wire and ground are centred on the plant's footprint.
 Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant);
 
 }  // namespace pb::sim

@@ -30,6 +30,9 @@ struct TrajectoryParams {
     a("target_height", target_height, "look-at point above the target (m)", Range{-1.0, 1.0});
     a("frame_rate", frame_rate, "images per second", Range{0.01, 1000.0});
   }
+  // Cross-field checks (InputError naming the fields): the arc must stay
+  // short of the zenith, where "up" is undefined.
+  void Validate() const;
 };
 
 struct TimedPose {

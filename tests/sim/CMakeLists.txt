@@ -1,1 +1,3 @@
-# tests for sim
+pb_add_test(sim_test
+  SOURCES camera_test.cc scene_test.cc renderer_test.cc trajectory_test.cc dataset_test.cc
+  LIBS prunebench::sim)
