@@ -1,1 +1,4 @@
-# tests for plants (owned by the plants work)
+# tests for plants and plants/agronomy
+pb_add_test(plants_test
+  SOURCES plant_graph_test.cc spur_pruning_test.cc plant_model_test.cc grapevine_test.cc
+  LIBS prunebench::plants)
