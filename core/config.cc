@@ -82,6 +82,20 @@ std::string YamlReader::Origin(const YAML::Node& node, const std::string& path) 
   return file + ": ";
 }
 
+std::string YamlReader::ValidationOrigin(const YAML::Node& node, const std::string& path,
+                                         const std::string& message) const {
+  for (const auto& [key, typed] : doc_.overrides) {
+    const std::string prefix = path.empty() ? "" : path + ".";
+    if (key.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string field = key.substr(prefix.size());
+    if (message.find(field) != std::string::npos) return "command line '" + typed + "': ";
+  }
+  const YAML::Mark mark = node.Mark();
+  const std::string file = doc_.file.empty() ? "<defaults>" : doc_.file;
+  if (mark.line >= 0) return file + ":" + std::to_string(mark.line + 1) + ": ";
+  return file + ": ";
+}
+
 void YamlReader::Fail(const YAML::Node& node, const std::string& path,
                       const std::string& message) const {
   throw InputError(Origin(node, path) + message);

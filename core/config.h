@@ -132,7 +132,8 @@ class YamlReader {
       try {
         value.Validate();
       } catch (const InputError& e) {
-        throw InputError(Origin(node, path) + (path.empty() ? "" : path + ": ") + e.what());
+        throw InputError(ValidationOrigin(node, path, e.what()) + (path.empty() ? "" : path + ": ") +
+                         e.what());
       }
     }
   }
@@ -143,6 +144,10 @@ class YamlReader {
   std::string Path(const char* name) const { return prefix_.empty() ? name : prefix_ + "." + name; }
   // "file:line: " or "command line 'k=v': " for messages.
   std::string Origin(const YAML::Node& node, const std::string& path) const;
+  // Origin of a failed cross-field check of the struct at `path`: the
+  // override that set a field the message names, else the struct's place.
+  std::string ValidationOrigin(const YAML::Node& node, const std::string& path,
+                               const std::string& message) const;
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& path,
                          const std::string& message) const;
 

@@ -135,6 +135,8 @@ TEST(Config, ValidateRunsWithOrigin) {
   const std::string msg = ErrorOf(f, {});
   EXPECT_NE(msg.find("lo (5.0) must not exceed hi (2.0)"), std::string::npos) << msg;
   EXPECT_NE(msg.find(f), std::string::npos) << msg;
+  const std::string ov = ErrorOf("", {"lo=5"});
+  EXPECT_NE(ov.find("command line 'lo=5': lo (5.0) must not exceed hi"), std::string::npos) << ov;
 }
 
 TEST(Config, ResolvedYamlReadsBackIdentically) {
