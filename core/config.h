@@ -51,6 +51,12 @@ concept Visitable = requires(T& t, A& a) { t.Visit(a); };
 template <class T>
 concept Validatable = requires(const T& t) { t.Validate(); };
 
+// A struct with named presets: `preset: NAME` sets many fields at once, and
+// the other keys of the same block then override single fields. ApplyPreset
+// throws InputError for an unknown name.
+template <class T>
+concept Presettable = requires(T& t, const std::string& name) { t.ApplyPreset(name); };
+
 // The parsed YAML tree of one config plus where its values came from.
 struct ConfigDocument {
   YAML::Node root;
@@ -126,6 +132,18 @@ class YamlReader {
   template <class T>
   void Read(T& value, const YAML::Node& node, const std::string& path) {
     YamlReader sub(doc_, node, path);
+    if constexpr (Presettable<T>) {
+      if (node && node.IsMap() && node["preset"]) {
+        const std::string key = path.empty() ? "preset" : path + ".preset";
+        std::string name;
+        Decode(node["preset"], key, name);
+        try {
+          value.ApplyPreset(name);
+        } catch (const InputError& e) {
+          Fail(node["preset"], key, key + " = '" + name + "': " + e.what());
+        }
+      }
+    }
     value.Visit(sub);
     sub.RejectUnknownKeys();
     if constexpr (Validatable<T>) {

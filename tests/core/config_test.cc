@@ -41,6 +41,25 @@ struct Outer {
   }
 };
 
+struct WithPreset {
+  std::string preset = "none";
+  double a = 1, b = 2;
+  template <class A>
+  void Visit(A& v) {
+    v("preset", preset, "named set of values");
+    v("a", a, "a");
+    v("b", b, "b");
+  }
+  void ApplyPreset(const std::string& name) {
+    if (name == "big") {
+      a = 10, b = 20;
+    } else if (name != "none") {
+      throw InputError("unknown preset, expected one of: none, big");
+    }
+    preset = name;
+  }
+};
+
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("pb_config_test_" + name);
   std::ofstream(path) << text;
@@ -156,6 +175,25 @@ TEST(Config, JsonRoundTrip) {
   EXPECT_EQ(j["trajectory"]["views"], 11);
   const Outer back = FromJson<Outer>(j, "test.json");
   EXPECT_EQ(back.trajectory.views, 11);
+}
+
+TEST(Config, PresetThenOverrides) {
+  const WithPreset p = LoadConfig<WithPreset>("", {"preset=big", "b=3"});
+  EXPECT_EQ(p.a, 10);
+  EXPECT_EQ(p.b, 3);
+  // The resolved form reads back to the same values.
+  const auto f = WriteTemp("preset.yaml", ToYaml(p));
+  const WithPreset back = LoadConfig<WithPreset>(f, {});
+  EXPECT_EQ(back.a, 10);
+  EXPECT_EQ(back.b, 3);
+  try {
+    LoadConfig<WithPreset>("", {"preset=huge"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("command line 'preset=huge': preset = 'huge': unknown preset"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Config, ClosestKey) {
