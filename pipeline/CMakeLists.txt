@@ -1,8 +1,10 @@
 # The pipeline links only core and the agronomy rules: it never sees truth.
+# No PCL: every neighbour query here has a fixed radius on a voxelised cloud,
+# which a hashed grid (neighbors.h) answers faster than a kd-tree, and the
+# thin-branch geometry (skeleton.h, circle_fit.h) is our own for the reasons
+# given there.
 add_library(prunebench_pipeline
-  backproject.cc clustering.cc organ_graph.cc pipeline.cc voxel_fusion.cc)
+  backproject.cc circle_fit.cc clustering.cc neighbors.cc organ_graph.cc pipeline.cc
+  skeleton.cc voxel_fusion.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
-target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy
-  PRIVATE ${PCL_LIBRARIES})
-target_include_directories(prunebench_pipeline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(prunebench_pipeline PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)

@@ -26,8 +26,21 @@ struct Instance {
   // For canes: the node points inside the cane's connected region (canes and
   // nodes are clustered together because node bands split a cane's surface).
   std::vector<Vec3f> node_points;
+  // For nodes: id of the cane instance whose node_points hold this node's
+  // points, -1 when the node touched no cane instance.
+  int cane_id = -1;
 };
 
+// Instances ordered by class id, then by the cloud index of their first point
+// (the fused cloud is sorted by voxel key, so ids are deterministic); id =
+// index. Cane instances need min_points cane points; node instances are
+// parts of cane regions and are kept at any size (the organ graph applies
+// its own node_min_points).
 std::vector<Instance> ClusterInstances(const SemanticCloud& cloud, const ClusterParams& params);
+
+// Connected components of `points` under `tolerance`: a label per point,
+// components numbered in the order of their first point.
+std::vector<int> EuclideanComponents(const std::vector<Vec3f>& points, double tolerance,
+                                     int* num_components);
 
 }  // namespace pb::pipeline

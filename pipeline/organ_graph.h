@@ -13,10 +13,14 @@ namespace pb::pipeline {
 
 struct GraphParams {
   double attach_distance = 0.003;  // m; a child point this close to a parent point counts
-  double attach_min_share = 0.01;  // share of the child's points that must be that close
+  // Share of the child's points that must be that close. A cane touches its
+  // spur only at its base: about 0.3 % of the points of a 0.5 m cane.
+  double attach_min_share = 0.001;
   double slice_length = 0.004;     // m; skeleton slice length along an organ
   int thickness_segments = 20;     // the grapevine paper's 20 segments per cane
   double node_min_points = 10;     // fewest points of a node
+  double branch_min_length = 0.03;  // m; shorter side paths of an instance stay with it
+  double node_merge_distance = 0.01;  // m; nodes closer than this along a cane are one node
 
   template <class A>
   void Visit(A& a) {
@@ -27,10 +31,17 @@ struct GraphParams {
     a("slice_length", slice_length, "skeleton slice length (m)", Range{0.001, 0.05});
     a("thickness_segments", thickness_segments, "segments per cane for thickness", Range{1, 200});
     a("node_min_points", node_min_points, "fewest points of a node", Range{1, 100000});
+    a("branch_min_length", branch_min_length,
+      "side path of an instance (m) long enough to be an organ of its own", Range{0.001, 1.0});
+    a("node_merge_distance", node_merge_distance,
+      "nodes of one cane closer than this along it (m) are one node", Range{0.0, 0.1});
   }
 };
 
 // `thickness_span` is the rules' basal span over which cane thickness is averaged.
+// Organs are ordered trunk, cordon, arm, spur, cane (each by instance id; an
+// instance that branches gives one organ per branch), then nodes by cane and
+// attach_s; organ id = index. Instances of other classes are ignored.
 agronomy::PlantGraph BuildOrganGraph(const std::vector<Instance>& instances,
                                      const GraphParams& params, double thickness_span);
 

@@ -1,0 +1,96 @@
+#include "pipeline/backproject.h"
+
+#include <gtest/gtest.h>
+
+namespace pb::pipeline {
+namespace {
+
+CameraIntrinsics SmallCamera() {
+  CameraIntrinsics c;
+  c.width = 64;
+  c.height = 48;
+  c.fx = 60;
+  c.fy = 55;
+  c.cx = 31.3;
+  c.cy = 24.1;
+  return c;
+}
+
+// A camera at a known oblique pose looking at the plane n . p = offset; the
+// depth image is the exact ray-plane intersection per pixel.
+struct PlaneShot {
+  SensorFrame frame;
+  Vec3 n = Vec3(0.2, -0.9, 0.3).normalized();
+  double offset = -0.2;
+};
+
+PlaneShot MakePlaneShot(const CameraIntrinsics& cam) {
+  PlaneShot shot;
+  const Vec3 eye(0.05, 0.3, 1.0);
+  shot.frame.X_WC = LookAt(eye, eye - 0.45 * shot.n + Vec3(0.02, 0.0, -0.03));
+  shot.frame.depth = DepthImage(cam.width, cam.height, 0.0f);
+  shot.frame.segmentation = LabelImage(cam.width, cam.height, ToId(SemanticClass::kCane));
+  shot.frame.confidence = ConfidenceImage(cam.width, cam.height, 204);
+  const Vec3 o = shot.frame.X_WC.translation();
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const Vec3 d = shot.frame.X_WC.linear() * cam.Ray(u, v);
+      shot.frame.depth.at(u, v) = float((shot.offset - shot.n.dot(o)) / shot.n.dot(d));
+    }
+  return shot;
+}
+
+TEST(Backproject, PlaneAtKnownPoseLandsOnThePlane) {
+  const CameraIntrinsics cam = SmallCamera();
+  const PlaneShot shot = MakePlaneShot(cam);
+  const SemanticCloud cloud = BackprojectFrame(shot.frame, cam, {});
+  ASSERT_EQ(cloud.size(), size_t(cam.width * cam.height));
+  for (const SemanticPoint& pt : cloud) {
+    EXPECT_NEAR(shot.n.dot(pt.p.cast<double>()), shot.offset, 1e-6);
+    EXPECT_EQ(pt.cls, ToId(SemanticClass::kCane));
+    EXPECT_FLOAT_EQ(pt.prob, 0.8f);
+  }
+}
+
+TEST(Backproject, PixelMapsThroughIntrinsicsAndPose) {
+  const CameraIntrinsics cam = SmallCamera();
+  SensorFrame f;
+  f.X_WC = Pose::Identity();
+  f.X_WC.translation() = Vec3(1, 2, 3);
+  f.X_WC.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  f.depth = DepthImage(cam.width, cam.height, 0.0f);
+  f.segmentation = LabelImage(cam.width, cam.height, 0);
+  f.depth.at(40, 10) = 0.5f;
+  f.segmentation.at(40, 10) = ToId(SemanticClass::kSpur);
+  const SemanticCloud cloud = BackprojectFrame(f, cam, {});
+  ASSERT_EQ(cloud.size(), 1u);
+  const Vec3 p_C((40 - cam.cx) * 0.5 / cam.fx, (10 - cam.cy) * 0.5 / cam.fy, 0.5);
+  const Vec3 expected(1 - p_C.y(), 2 + p_C.x(), 3 + p_C.z());
+  EXPECT_LT((cloud[0].p.cast<double>() - expected).norm(), 1e-6);
+  EXPECT_FLOAT_EQ(cloud[0].prob, 1.0f);  // no confidence image: certain
+}
+
+TEST(Backproject, DropsNonPlantFarAndMissingPixelsAndHonoursStride) {
+  const CameraIntrinsics cam = SmallCamera();
+  PlaneShot shot = MakePlaneShot(cam);
+  shot.frame.segmentation.at(0, 0) = ToId(SemanticClass::kWire);
+  shot.frame.segmentation.at(2, 0) = ToId(SemanticClass::kGround);
+  shot.frame.segmentation.at(4, 0) = ToId(SemanticClass::kBackground);
+  shot.frame.depth.at(6, 0) = 0.0f;
+  shot.frame.depth.at(8, 0) = 2.0f;
+  BackprojectParams params;
+  params.stride = 2;
+  params.max_depth = 1.5;
+  const SemanticCloud cloud = BackprojectFrame(shot.frame, cam, params);
+  EXPECT_EQ(cloud.size(), size_t(32 * 24 - 5));
+}
+
+TEST(Backproject, MismatchedImagesAreAnInputError) {
+  const CameraIntrinsics cam = SmallCamera();
+  PlaneShot shot = MakePlaneShot(cam);
+  shot.frame.segmentation = LabelImage(10, 10, 5);
+  EXPECT_THROW(BackprojectFrame(shot.frame, cam, {}), InputError);
+}
+
+}  // namespace
+}  // namespace pb::pipeline

@@ -1,0 +1,76 @@
+#include "pipeline/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/pipeline/synthetic.h"
+
+namespace pb::pipeline {
+namespace {
+
+// Six views of the region from the +y side at 0.4 m, about 0.7 mm per pixel.
+SensorStream RenderRegion(const testing::Scene& scene) {
+  SensorStream stream;
+  stream.camera.width = 640;
+  stream.camera.height = 480;
+  stream.camera.fx = stream.camera.fy = 570;
+  stream.camera.cx = 319.5;
+  stream.camera.cy = 239.5;
+  const Vec3 target(0, 0, 1.06);
+  const Vec3 dirs[] = {Vec3(0, 1, 0), Vec3(0.5, 1, 0.3), Vec3(-0.5, 1, 0.3),
+                       Vec3(0.6, 1, -0.2), Vec3(-0.6, 1, -0.2), Vec3(0, 1, 0.6)};
+  double t = 0;
+  for (const Vec3& d : dirs) {
+    const Pose X_WC = LookAt(target + 0.4 * d.normalized(), target);
+    SensorFrame frame = testing::RenderFrame(scene, stream.camera, X_WC);
+    frame.timestamp = t += 1.0;
+    stream.frames.push_back(std::move(frame));
+  }
+  return stream;
+}
+
+TEST(PipelineStages, RenderedSpurRegionGivesTheRegionAndThickness) {
+  const testing::SpurRegion truth = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
+  const SensorStream stream = RenderRegion(truth.scene);
+  const PipelineParams params;
+  VoxelFusion fusion(params.fusion);
+  for (const SensorFrame& f : stream.frames)
+    fusion.Add(BackprojectFrame(f, stream.camera, params.backproject));
+  const std::vector<Instance> instances = ClusterInstances(fusion.Cloud(), params.cluster);
+  const agronomy::PlantGraph graph = BuildOrganGraph(instances, params.graph, 0.15);
+
+  ASSERT_EQ(graph.regions.size(), 1u);
+  const agronomy::GraphRegion& region = graph.regions[0];
+  ASSERT_EQ(region.canes.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    const agronomy::GraphOrgan& cane = graph.organ(region.canes[k]);
+    SCOPED_TRACE("cane " + std::to_string(k));
+    EXPECT_LT((cane.axis.points().front() - truth.cane_axes[k].front()).norm(), 0.004);
+    EXPECT_NEAR(cane.diameter, truth.cane_diameters[k], 0.0002);
+    const std::vector<int> nodes = graph.ChildrenOfClass(cane.id, SemanticClass::kNode);
+    ASSERT_EQ(nodes.size(), truth.node_s[k].size());
+    for (size_t n = 0; n < nodes.size(); ++n)
+      EXPECT_LT((graph.organ(nodes[n]).position - truth.node_centres[k][n]).norm(), 0.003);
+  }
+}
+
+TEST(RunPipeline, FillsEveryStageAndUsesTheReportedPoses) {
+  const testing::SpurRegion truth = testing::MakeSpurRegion({0.0080, 0.0064});
+  SensorStream stream = RenderRegion(truth.scene);
+  // One frame without depth (a dropped frame) is skipped, its pose kept.
+  stream.frames.push_back(SensorFrame{});
+  const PipelineResult result = RunPipeline(stream, {}, {});
+  ASSERT_EQ(result.poses.size(), stream.frames.size());
+  for (size_t i = 0; i < stream.frames.size(); ++i)
+    EXPECT_TRUE(result.poses[i].isApprox(stream.frames[i].X_WC));
+  for (const char* stage : {"backproject", "fusion", "cluster", "graph", "rules"}) {
+    ASSERT_TRUE(result.timings_s.count(stage)) << stage;
+    EXPECT_GE(result.timings_s.at(stage), 0.0);
+  }
+  EXPECT_GT(result.cloud.size(), 10000u);
+  EXPECT_EQ(result.graph.regions.size(), 1u);
+  EXPECT_FALSE(result.cuts.empty());
+  for (const agronomy::Cut& cut : result.cuts) EXPECT_EQ(cut.region, 0);
+}
+
+}  // namespace
+}  // namespace pb::pipeline

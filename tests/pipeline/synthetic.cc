@@ -1,0 +1,254 @@
+#include "tests/pipeline/synthetic.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pb::pipeline::testing {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A tube segment is a cylinder between two axis points; the tube is the
+// union of its segments and of balls at the vertices (a swept sphere).
+struct Capsule {
+  Vec3 a, b;
+  double r;
+  uint8_t cls;
+};
+
+std::vector<Capsule> Capsules(const Scene& scene) {
+  std::vector<Capsule> out;
+  for (const Tube& t : scene.tubes)
+    for (size_t i = 0; i + 1 < t.axis.size(); ++i)
+      out.push_back({t.axis[i], t.axis[i + 1], t.radius, ToId(t.cls)});
+  return out;
+}
+
+double DistanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (a + t * d - p).norm();
+}
+
+// True when p lies strictly inside a primitive other than the one it was
+// sampled from (tube `skip_tube`, ball `skip_ball`).
+bool Hidden(const Scene& scene, const Vec3& p, int skip_tube, int skip_ball) {
+  for (size_t t = 0; t < scene.tubes.size(); ++t) {
+    if (int(t) == skip_tube) continue;
+    const Tube& tube = scene.tubes[t];
+    for (size_t i = 0; i + 1 < tube.axis.size(); ++i)
+      if (DistanceToSegment(p, tube.axis[i], tube.axis[i + 1]) < tube.radius - 1e-7) return true;
+  }
+  for (size_t b = 0; b < scene.balls.size(); ++b)
+    if (int(b) != skip_ball && (p - scene.balls[b].centre).norm() < scene.balls[b].radius - 1e-7)
+      return true;
+  return false;
+}
+
+// Nearest positive ray parameter of o + t d hitting the sphere, or inf.
+double HitSphere(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
+  const Vec3 w = o - c;
+  const double A = d.squaredNorm(), B = w.dot(d), C = w.squaredNorm() - r * r;
+  const double disc = B * B - A * C;
+  if (disc < 0) return kInf;
+  const double t = (-B - std::sqrt(disc)) / A;
+  return t > 0 ? t : kInf;
+}
+
+// Nearest hit of the open cylinder between a and b (caps are the balls).
+double HitCylinder(const Vec3& o, const Vec3& d, const Capsule& c) {
+  const Vec3 axis = c.b - c.a;
+  const double len = axis.norm();
+  const Vec3 n = axis / len;
+  const Vec3 w = o - c.a;
+  const Vec3 dp = d - d.dot(n) * n, wp = w - w.dot(n) * n;
+  const double A = dp.squaredNorm(), B = dp.dot(wp), C = wp.squaredNorm() - c.r * c.r;
+  if (A < 1e-18) return kInf;
+  const double disc = B * B - A * C;
+  if (disc < 0) return kInf;
+  const double t = (-B - std::sqrt(disc)) / A;
+  if (t <= 0) return kInf;
+  const double h = (w + t * d).dot(n);
+  return h >= 0 && h <= len ? t : kInf;
+}
+
+}  // namespace
+
+std::vector<Vec3> BentAxis(const Vec3& start, const Vec3& dir, double straight,
+                           double bend_radius, double rise, double step) {
+  const Vec3 h = Vec3(dir.x(), dir.y(), 0).normalized();
+  std::vector<Vec3> pts{start};
+  const auto add_until = [&](double length, auto point_at) {
+    const int n = std::max(1, int(std::ceil(length / step)));
+    for (int k = 1; k <= n; ++k) pts.push_back(point_at(length * k / n));
+  };
+  add_until(straight, [&](double s) { return Vec3(start + s * h); });
+  const Vec3 bend_start = pts.back();
+  const Vec3 centre = bend_start + bend_radius * Vec3::UnitZ();
+  add_until(0.5 * M_PI * bend_radius, [&](double s) {
+    const double a = s / bend_radius;
+    return Vec3(centre + bend_radius * (std::sin(a) * h - std::cos(a) * Vec3::UnitZ()));
+  });
+  const Vec3 rise_start = pts.back();
+  add_until(rise, [&](double s) { return Vec3(rise_start + s * Vec3::UnitZ()); });
+  return pts;
+}
+
+double ArcLengthOf(const std::vector<Vec3>& axis, const Vec3& p) {
+  double best = kInf, best_s = 0, s = 0;
+  for (size_t i = 0; i + 1 < axis.size(); ++i) {
+    const Vec3 d = axis[i + 1] - axis[i];
+    const double t = std::clamp((p - axis[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    const double dist = (axis[i] + t * d - p).norm();
+    if (dist < best) {
+      best = dist;
+      best_s = s + t * d.norm();
+    }
+    s += d.norm();
+  }
+  return best_s;
+}
+
+Vec3 PointAlong(const std::vector<Vec3>& axis, double s) {
+  for (size_t i = 0; i + 1 < axis.size(); ++i) {
+    const double len = (axis[i + 1] - axis[i]).norm();
+    if (s <= len || i + 2 == axis.size())
+      return axis[i] + std::min(s / len, 1.0) * (axis[i + 1] - axis[i]);
+    s -= len;
+  }
+  return axis.back();
+}
+
+SpurRegion MakeSpurRegion(const std::vector<double>& cane_diameters, double cane_rise) {
+  SpurRegion region;
+  const double cordon_r = 0.019, spur_r = 0.00575;
+  region.scene.tubes.push_back(
+      {{Vec3(-0.15, 0, 0.95), Vec3(0.15, 0, 0.95)}, cordon_r, SemanticClass::kCordon});
+  region.scene.tubes.push_back(
+      {{Vec3(-0.15, 0, 0.95 - cordon_r - 0.004), Vec3(0.15, 0, 0.95 - cordon_r - 0.004)}, 0.0012,
+       SemanticClass::kWire});
+  region.spur_axis = {Vec3(0, 0, 0.95), Vec3(0, 0, 0.95 + cordon_r + 0.05)};
+  region.scene.tubes.push_back({region.spur_axis, spur_r, SemanticClass::kSpur});
+  // Directions the canes leave in (seen from +y, all partly visible).
+  const Vec3 dirs[] = {Vec3(1, 0.3, 0), Vec3(-1, 0.4, 0), Vec3(0.2, 1, 0)};
+  for (size_t c = 0; c < cane_diameters.size(); ++c) {
+    const double r = 0.5 * cane_diameters[c];
+    const Vec3 start(0, 0, 0.95 + cordon_r + 0.008 + 0.018 * c);
+    std::vector<Vec3> axis = BentAxis(start, dirs[c % 3], 0.012 + r, 0.02, cane_rise, 0.002);
+    region.scene.tubes.push_back({axis, r, SemanticClass::kCane});
+    std::vector<double> nodes;
+    std::vector<Vec3> centres;
+    const double length = ArcLengthOf(axis, axis.back());
+    for (double s = 0.035 + 0.003 * c; s < length - 0.02; s += 0.05 + 0.004 * c) {
+      const Vec3 centre = PointAlong(axis, s);
+      nodes.push_back(s);
+      centres.push_back(centre);
+      region.scene.balls.push_back({centre, 1.3 * r, SemanticClass::kNode});
+      // The bud, on the side facing the cameras.
+      const Vec3 t = (PointAlong(axis, s + 0.001) - PointAlong(axis, s - 0.001)).normalized();
+      Vec3 side = Vec3::UnitY() - Vec3::UnitY().dot(t) * t;
+      side = side.norm() > 1e-6 ? side.normalized() : AnyPerpendicular(t);
+      region.scene.balls.push_back({centre + 1.2 * r * side, 0.6 * r, SemanticClass::kNode});
+    }
+    region.cane_axes.push_back(axis);
+    region.cane_diameters.push_back(cane_diameters[c]);
+    region.node_s.push_back(nodes);
+    region.node_centres.push_back(centres);
+  }
+  return region;
+}
+
+SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing) {
+  SemanticCloud cloud;
+  const auto keep = [&](const Vec3& p, const Vec3& normal, uint8_t cls, int tube, int ball) {
+    if (normal.dot(eye - p) <= 0 || Hidden(scene, p, tube, ball)) return;
+    SemanticPoint pt;
+    pt.p = p.cast<float>();
+    pt.cls = cls;
+    cloud.push_back(pt);
+  };
+  for (size_t t = 0; t < scene.tubes.size(); ++t) {
+    const Tube& tube = scene.tubes[t];
+    const int around = std::max(8, int(std::ceil(2 * M_PI * tube.radius / spacing)));
+    double carry = 0;  // arc length already covered past the last sample
+    for (size_t i = 0; i + 1 < tube.axis.size(); ++i) {
+      const Vec3 d = tube.axis[i + 1] - tube.axis[i];
+      const double len = d.norm();
+      const Vec3 n = d / len;
+      const Vec3 u = AnyPerpendicular(n), v = n.cross(u);
+      double s = carry;
+      for (; s < len; s += spacing) {
+        const Vec3 c = tube.axis[i] + s * n;
+        for (int k = 0; k < around; ++k) {
+          const double a = 2 * M_PI * (k + 0.5 * (int(s / spacing) % 2)) / around;
+          const Vec3 normal = std::cos(a) * u + std::sin(a) * v;
+          keep(c + tube.radius * normal, normal, ToId(tube.cls), int(t), -1);
+        }
+      }
+      carry = s - len;
+    }
+  }
+  for (size_t b = 0; b < scene.balls.size(); ++b) {
+    const Ball& ball = scene.balls[b];
+    const int rings = std::max(4, int(std::ceil(M_PI * ball.radius / spacing)));
+    for (int i = 0; i <= rings; ++i) {
+      const double polar = M_PI * i / rings;
+      const int around =
+          std::max(1, int(std::ceil(2 * M_PI * ball.radius * std::sin(polar) / spacing)));
+      for (int k = 0; k < around; ++k) {
+        const double a = 2 * M_PI * k / around;
+        const Vec3 normal(std::sin(polar) * std::cos(a), std::sin(polar) * std::sin(a),
+                          std::cos(polar));
+        keep(ball.centre + ball.radius * normal, normal, ToId(ball.cls), -1, int(b));
+      }
+    }
+  }
+  return cloud;
+}
+
+SensorFrame RenderFrame(const Scene& scene, const CameraIntrinsics& camera, const Pose& X_WC) {
+  SensorFrame frame;
+  frame.X_WC = X_WC;
+  frame.depth = DepthImage(camera.width, camera.height, 0.0f);
+  frame.segmentation = LabelImage(camera.width, camera.height, 0);
+  frame.confidence = ConfidenceImage(camera.width, camera.height, 255);
+  const Pose X_CW = X_WC.inverse();
+  const Eigen::Matrix3d R_WC = X_WC.linear();
+  const Vec3 eye = X_WC.translation();
+  std::vector<double> zbuf(size_t(camera.width) * camera.height, kInf);
+
+  // Rasterise each primitive over the pixels of its bounding sphere.
+  const auto draw = [&](const Vec3& centre, double bound, uint8_t cls, auto hit) {
+    const Vec3 c_C = X_CW * centre;
+    if (c_C.z() <= bound) return;
+    const Eigen::Vector2d px = camera.Project(c_C);
+    const double rad = camera.fx * bound / (c_C.z() - bound) + 2;
+    const int u0 = std::max(0, int(px.x() - rad)), u1 = std::min(camera.width - 1, int(px.x() + rad));
+    const int v0 = std::max(0, int(px.y() - rad)), v1 = std::min(camera.height - 1, int(px.y() + rad));
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        const Vec3 d = R_WC * camera.Ray(u, v);  // unit z in the camera: t is depth
+        const double t = hit(eye, d);
+        double& z = zbuf[size_t(v) * camera.width + u];
+        if (t < z) {
+          z = t;
+          frame.depth.at(u, v) = float(t);
+          frame.segmentation.at(u, v) = cls;
+        }
+      }
+  };
+  for (const Capsule& c : Capsules(scene)) {
+    const Vec3 mid = 0.5 * (c.a + c.b);
+    const double bound = 0.5 * (c.b - c.a).norm() + c.r;
+    draw(mid, bound, c.cls, [&](const Vec3& o, const Vec3& d) { return HitCylinder(o, d, c); });
+    for (const Vec3& end : {c.a, c.b})
+      draw(end, c.r, c.cls, [&](const Vec3& o, const Vec3& d) { return HitSphere(o, d, end, c.r); });
+  }
+  for (const Ball& b : scene.balls)
+    draw(b.centre, b.radius, ToId(b.cls),
+         [&](const Vec3& o, const Vec3& d) { return HitSphere(o, d, b.centre, b.radius); });
+  return frame;
+}
+
+}  // namespace pb::pipeline::testing
