@@ -59,6 +59,12 @@ std::string ClosestKey(std::string_view key, const std::vector<std::string>& can
   return best_d <= limit ? best : "";
 }
 
+std::string FormatNumber(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, res.ptr);
+}
+
 std::string FormatDouble(double v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof(buf), v);
@@ -188,8 +194,8 @@ void YamlReader::Decode(const YAML::Node& n, const std::string& path,
 void YamlReader::CheckRange(const YAML::Node& n, const std::string& path, double v,
                             const Range& r) const {
   if (v < r.min || v > r.max) {
-    Fail(n, path, path + " = " + FormatDouble(v) + ": out of range, must be in [" +
-                      FormatDouble(r.min) + ", " + FormatDouble(r.max) + "]");
+    Fail(n, path, path + " = " + FormatNumber(v) + ": out of range, must be in [" +
+                      FormatNumber(r.min) + ", " + FormatNumber(r.max) + "]");
   }
 }
 
@@ -235,8 +241,8 @@ void YamlWriter::Emit(const std::vector<std::string>& v) {
 }
 
 void YamlWriter::AddNote(std::string& note, const Range& r) {
-  note += (note.empty() ? "" : "; ") + std::string("range [") + FormatDouble(r.min) + ", " +
-          FormatDouble(r.max) + "]";
+  note += (note.empty() ? "" : "; ") + std::string("range [") + FormatNumber(r.min) + ", " +
+          FormatNumber(r.max) + "]";
 }
 
 void YamlWriter::AddNote(std::string& note, const Choices& c) {

@@ -73,8 +73,11 @@ ConfigDocument LoadConfigDocument(const std::filesystem::path& file);
 size_t EditDistance(std::string_view a, std::string_view b);
 // The candidate closest to `key`, or "" when none is reasonably close.
 std::string ClosestKey(std::string_view key, const std::vector<std::string>& candidates);
-// Shortest round-trip text of a double ("0.1", "7", "1e-05").
+// Shortest round-trip text of a double, always readable back as a float
+// ("0.1", "7.0", "1e-05").
 std::string FormatDouble(double v);
+// Shortest round-trip text for messages ("0.1", "7", "1e-05").
+std::string FormatNumber(double v);
 
 namespace config_detail {
 

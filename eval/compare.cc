@@ -112,10 +112,10 @@ std::string FormatComparison(const Comparison& c) {
   for (const auto& m : c.changes) {
     if (m.verdict == "ok") continue;
     regressions += m.verdict == "regressed" || m.verdict == "missing";
-    auto num = [](double v) { return std::isnan(v) ? std::string("null") : FormatDouble(v); };
+    auto num = [](double v) { return std::isnan(v) ? std::string("null") : FormatNumber(v); };
     std::snprintf(line, sizeof(line), "%-10s %-30s baseline %-12s current %-12s (allowed %s)\n",
                   m.verdict.c_str(), m.metric.c_str(), num(m.baseline).c_str(),
-                  num(m.current).c_str(), FormatDouble(m.allowed).c_str());
+                  num(m.current).c_str(), FormatNumber(m.allowed).c_str());
     os << line;
   }
   os << (regressions ? std::to_string(regressions) + " regression(s)" : std::string("no regression"))

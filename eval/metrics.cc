@@ -12,11 +12,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string GateSuffix(double gate_mm) {
-  const double r = std::round(gate_mm);
-  return (std::abs(r - gate_mm) < 1e-9 ? std::to_string(int(r)) : FormatDouble(gate_mm)) + "mm";
-}
-
 // Whether `p` lies on the organ within [s0, s1] and within the branch
 // surface plus `tolerance`.
 bool InsideValidInterval(const plants::Organ& organ, const agronomy::Cut& cut, const Vec3& p,
@@ -38,10 +33,12 @@ double Ratio(double num, double den, double if_empty) { return den > 0 ? num / d
 
 }  // namespace
 
+std::string GateSuffix(double gate_mm) { return FormatNumber(gate_mm) + "mm"; }
+
 void EvalParams::Validate() const {
   if (gates_mm.empty()) throw InputError("gates_mm: needs at least one gate");
   if (std::find(gates_mm.begin(), gates_mm.end(), headline_gate_mm) == gates_mm.end())
-    throw InputError("headline_gate_mm (" + FormatDouble(headline_gate_mm) +
+    throw InputError("headline_gate_mm (" + FormatNumber(headline_gate_mm) +
                      ") must be one of gates_mm");
 }
 
@@ -133,9 +130,9 @@ Metrics ComputeMetrics(const CutScore& s, const EvalParams& params) {
 }
 
 std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalParams& params) {
-  const std::string g = FormatDouble(params.headline_gate_mm) + " mm";
+  const std::string g = FormatNumber(params.headline_gate_mm) + " mm";
   const std::string gmax =
-      FormatDouble(*std::max_element(params.gates_mm.begin(), params.gates_mm.end())) + " mm";
+      FormatNumber(*std::max_element(params.gates_mm.begin(), params.gates_mm.end())) + " mm";
   return {
       {"cut_precision", "matched proposed cuts / proposed cuts, one-to-one Hungarian matching gated at " + g},
       {"cut_recall", "matched true cuts / true cuts at the " + g + " gate"},
@@ -148,7 +145,7 @@ std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalPar
       {"cut_type_accuracy", "share of pairs matched at " + g + " whose cut types agree"},
       {"cut_in_interval_rate",
        "share of pairs matched at " + g + " whose proposed point lies on the true organ inside its valid interval (within " +
-           FormatDouble(params.interval_tolerance_mm) + " mm of the surface)"},
+           FormatNumber(params.interval_tolerance_mm) + " mm of the surface)"},
       {"truth_cuts", "number of ground-truth cuts"},
       {"proposed_cuts", "number of proposed cuts"},
   };

@@ -57,6 +57,9 @@ std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalPar
 // True when a larger value is better (rates); false for errors.
 bool HigherIsBetter(const std::string& metric);
 
+// Metric name suffix of a gate: 10 -> "10mm", 2.5 -> "2.5mm".
+std::string GateSuffix(double gate_mm);
+
 // Quantile q in [0,1] by linear interpolation; NaN when empty.
 double Quantile(std::vector<double> values, double q);
 

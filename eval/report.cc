@@ -103,10 +103,8 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
   for (const char* key : kHeadline) os << "| " << key << " | " << Cell(Get(result.metrics, key), 3) << " |\n";
   os << "\n## Cut detection by gate\n\n| gate | precision | recall | F1 |\n|---|---|---|---|\n";
   for (double g : config.eval.gates_mm) {
-    std::string suffix = FormatDouble(g);
-    if (suffix.size() > 2 && suffix.substr(suffix.size() - 2) == ".0") suffix.resize(suffix.size() - 2);
-    suffix += "mm";
-    os << "| " << FormatDouble(g) << " mm | " << Cell(Get(result.metrics, "cut_precision_" + suffix), 3)
+    const std::string suffix = GateSuffix(g);
+    os << "| " << FormatNumber(g) << " mm | " << Cell(Get(result.metrics, "cut_precision_" + suffix), 3)
        << " | " << Cell(Get(result.metrics, "cut_recall_" + suffix), 3) << " | "
        << Cell(Get(result.metrics, "cut_f1_" + suffix), 3) << " |\n";
   }

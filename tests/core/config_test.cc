@@ -114,7 +114,7 @@ TEST(Config, OutOfRangeNamesKeyValueAndRange) {
   const std::string msg = ErrorOf(f, {});
   EXPECT_NE(msg.find(f + ":2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("trajectory.distance = 9"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("[0.05, 3.0]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("must be in [0.05, 3]"), std::string::npos) << msg;
 }
 
 TEST(Config, WrongTypeIsAnError) {
