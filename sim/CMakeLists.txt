@@ -3,3 +3,7 @@ add_library(prunebench_sim
 add_library(prunebench::sim ALIAS prunebench_sim)
 target_link_libraries(prunebench_sim PUBLIC prunebench::core prunebench::plants
   PRIVATE embree)
+# MuJoCo 2.2.2 through headless OSMesa (no libGL): the cross-check renderer.
+find_package(mujoco REQUIRED)
+target_sources(prunebench_sim PRIVATE mujoco_renderer.cc)
+target_link_libraries(prunebench_sim PRIVATE mujoco::mujoco OSMesa)
