@@ -7,3 +7,6 @@ target_link_libraries(prunebench_sim PUBLIC prunebench::core prunebench::plants
 find_package(mujoco REQUIRED)
 target_sources(prunebench_sim PRIVATE mujoco_renderer.cc)
 target_link_libraries(prunebench_sim PRIVATE mujoco::mujoco OSMesa)
+# Sensor error models: depth, segmentation output, reported poses.
+target_sources(prunebench_sim PRIVATE
+  depth_noise.cc segmentation_noise.cc pose_noise.cc sensor_model.cc)

@@ -4,3 +4,6 @@ pb_add_test(sim_test
 pb_add_test(sim_parity_test
   SOURCES parity_test.cc mujoco_test.cc
   LIBS prunebench::sim prunebench::plants)
+pb_add_test(sim_noise_test
+  SOURCES camera_presets_test.cc depth_noise_test.cc segmentation_noise_test.cc pose_noise_test.cc
+  LIBS prunebench::sim prunebench::plants)

@@ -1,0 +1,42 @@
+// All sensor models of one episode together: the camera with its depth
+// model, the segmentation network's output and the reported poses, and the
+// function that renders a trajectory through them.
+#pragma once
+
+#include <vector>
+
+#include "core/rng.h"
+#include "sim/camera.h"
+#include "sim/dataset.h"
+#include "sim/pose_noise.h"
+#include "sim/renderer.h"
+#include "sim/segmentation_noise.h"
+#include "sim/trajectory.h"
+
+namespace pb::sim {
+
+// To keep DESIGN.md's top-level keys (`camera.preset=...`,
+// `segmentation.preset=...`, `pose.preset=...`), a config struct can call
+// sensors.Visit(a) from its own Visit instead of nesting it under a key.
+struct SensorParams {
+  CameraParams camera;
+  SegmentationParams segmentation;
+  PoseNoiseParams pose;
+
+  template <class A>
+  void Visit(A& a) {
+    a("camera", camera, "camera and its depth error model");
+    a("segmentation", segmentation, "segmentation network output model");
+    a("pose", pose, "reported pose model");
+  }
+};
+
+// Renders every pose and applies the sensor models: noisy depth, predicted
+// segmentation and confidence, reported poses; the true labels and poses are
+// kept for evaluation. Depth, segmentation and poses draw from their own
+// streams forked from `rng` ("depth", "segmentation", "pose"), so changing
+// one model never changes another's numbers.
+Dataset RenderDataset(const EmbreeRenderer& renderer, const SensorParams& sensors,
+                      const std::vector<TimedPose>& trajectory, Rng& rng);
+
+}  // namespace pb::sim
