@@ -50,6 +50,10 @@ std::string ClosestKey(std::string_view key, const std::vector<std::string>& can
     const auto dot = c.rfind('.');
     if (dot != std::string::npos && key.find('.') == std::string_view::npos)
       d = std::min(d, EditDistance(key, std::string_view(c).substr(dot + 1)));
+    // A key that spells out or abbreviates a valid key ("absolute" for "abs").
+    const std::string_view last = dot == std::string::npos ? std::string_view(c) : std::string_view(c).substr(dot + 1);
+    if (std::min(key.size(), last.size()) >= 3 && (key.starts_with(last) || last.starts_with(key)))
+      d = std::min<size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = c;

@@ -19,7 +19,7 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result Run(const std::string& args) {
+Result RunCli(const std::string& args) {
   const std::string cmd = std::string(PB_BINARY_DIR) + "/eval/prunebench " + args + " 2>&1";
   Result r;
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -50,17 +50,17 @@ class Cli : public ::testing::Test {
 };
 
 TEST_F(Cli, HelpAndVersion) {
-  EXPECT_EQ(Run("--help").code, 0);
-  const Result v = Run("--version");
+  EXPECT_EQ(RunCli("--help").code, 0);
+  const Result v = RunCli("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.output.find("prunebench 0.1.0"), std::string::npos) << v.output;
-  EXPECT_EQ(Run("").code, 2);
-  EXPECT_EQ(Run("frobnicate").code, 2);
+  EXPECT_EQ(RunCli("").code, 2);
+  EXPECT_EQ(RunCli("frobnicate").code, 2);
 }
 
 TEST_F(Cli, UnknownKeyInExperimentFile) {
   const std::string exp = Write("exp.yaml", "name: t\nepisodes: 1\ntrajectory:\n  view_per_region: 3\n");
-  const Result r = Run("run " + exp + " --out " + Out("run"));
+  const Result r = RunCli("run " + exp + " --out " + Out("run"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(exp + ":4"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("did you mean 'trajectory.views_per_region'"), std::string::npos) << r.output;
@@ -70,7 +70,7 @@ TEST_F(Cli, UnknownKeyInExperimentFile) {
 
 TEST_F(Cli, MalformedYamlNamesLine) {
   const std::string exp = Write("bad.yaml", "name: t\nepisodes: [1\n");
-  const Result r = Run("run " + exp + " --out " + Out("run"));
+  const Result r = RunCli("run " + exp + " --out " + Out("run"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(exp + ":"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("malformed YAML"), std::string::npos) << r.output;
@@ -78,17 +78,17 @@ TEST_F(Cli, MalformedYamlNamesLine) {
 }
 
 TEST_F(Cli, MissingExperimentFile) {
-  const Result r = Run("run /nonexistent/experiment.yaml --out " + Out("run"));
+  const Result r = RunCli("run /nonexistent/experiment.yaml --out " + Out("run"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent/experiment.yaml: file not found"), std::string::npos) << r.output;
 }
 
 TEST_F(Cli, OutOfRangeAndUnknownOverride) {
-  Result r = Run("run scenes/experiments/smoke.yaml trajectory.distance=-1 --out " + Out("run"));
+  Result r = RunCli("run scenes/experiments/smoke.yaml trajectory.distance=-1 --out " + Out("run"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("trajectory.distance = -1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("out of range"), std::string::npos) << r.output;
-  r = Run("run scenes/experiments/smoke.yaml camera.widht=320 --out " + Out("run"));
+  r = RunCli("run scenes/experiments/smoke.yaml camera.widht=320 --out " + Out("run"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("did you mean 'camera.width'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Out("run")));
@@ -98,13 +98,13 @@ TEST_F(Cli, CompareAndEvalRejectMalformedJson) {
   const std::string bad = Write("bad.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\n");
   const std::string good =
       Write("good.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.9}}");
-  Result r = Run("compare " + good + " " + bad);
+  Result r = RunCli("compare " + good + " " + bad);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(bad + ":2: not valid JSON"), std::string::npos) << r.output;
-  r = Run("eval --truth " + bad + " --pred " + good);
+  r = RunCli("eval --truth " + bad + " --pred " + good);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("not valid JSON"), std::string::npos) << r.output;
-  r = Run("compare " + good + " " + Write("notsummary.json", "[1, 2]"));
+  r = RunCli("compare " + good + " " + Write("notsummary.json", "[1, 2]"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("not a prunebench summary"), std::string::npos) << r.output;
 }
@@ -114,40 +114,61 @@ TEST_F(Cli, CompareExitCodes) {
       Write("base.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.95, \"cut_error_mm_median\": 2.0}}");
   const std::string worse =
       Write("worse.json", "{\"schema\": \"prunebench.summary/1\", \"metrics\": {\"cut_recall\": 0.90, \"cut_error_mm_median\": 2.0}}");
-  EXPECT_EQ(Run("compare " + base + " " + base).code, 0);
-  const Result r = Run("compare " + base + " " + worse);
+  EXPECT_EQ(RunCli("compare " + base + " " + base).code, 0);
+  const Result r = RunCli("compare " + base + " " + worse);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.output.find("regressed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("cut_recall"), std::string::npos) << r.output;
   const std::string tol = Write("tol.yaml", "metrics:\n  cut_recall: {abs: 0.1}\n");
-  EXPECT_EQ(Run("compare " + base + " " + worse + " --tolerances " + tol).code, 0);
+  EXPECT_EQ(RunCli("compare " + base + " " + worse + " --tolerances " + tol).code, 0);
   const std::string bad_tol = Write("badtol.yaml", "rates: {absolute: 0.1}\n");
-  const Result t = Run("compare " + base + " " + worse + " --tolerances " + bad_tol);
+  const Result t = RunCli("compare " + base + " " + worse + " --tolerances " + bad_tol);
   EXPECT_EQ(t.code, 2);
   EXPECT_NE(t.output.find("did you mean 'rates.abs'"), std::string::npos) << t.output;
 }
 
 TEST_F(Cli, GrowIsDeterministicAndValidates) {
-  ASSERT_EQ(Run("grow grapevine --seed 4 --out " + Out("a")).code, 0);
-  ASSERT_EQ(Run("grow grapevine --seed 4 --out " + Out("b")).code, 0);
-  ASSERT_EQ(Run("grow grapevine --seed 5 --out " + Out("c")).code, 0);
+  ASSERT_EQ(RunCli("grow grapevine --seed 4 --out " + Out("a")).code, 0);
+  ASSERT_EQ(RunCli("grow grapevine --seed 4 --out " + Out("b")).code, 0);
+  ASSERT_EQ(RunCli("grow grapevine --seed 5 --out " + Out("c")).code, 0);
   const std::string a = pb::ReadTextFile(Out("a") + "/plant.json");
   EXPECT_EQ(a, pb::ReadTextFile(Out("b") + "/plant.json"));
   EXPECT_NE(a, pb::ReadTextFile(Out("c") + "/plant.json"));
   EXPECT_TRUE(fs::exists(Out("a") + "/plant.ply"));
   EXPECT_TRUE(fs::exists(Out("a") + "/plant.obj"));
-  const Result r = Run("grow grapevine --seed 4 cane_length_min=0.9 --out " + Out("d"));
+  const Result r = RunCli("grow grapevine --seed 4 cane_length_min=0.9 --out " + Out("d"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("cane_length_min"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Out("d")));
   // The written truth scores perfectly against its own cuts.
-  const Json cuts = pb::ReadJsonFile(Out("a") + "/plant.json")["cuts"];
+  const pb::Json cuts = pb::ReadJsonFile(Out("a") + "/plant.json")["cuts"];
   const std::string pred = Write("pred.json", cuts.dump());
-  const Result e = Run("eval --truth " + Out("a") + "/plant.json --pred " + pred);
+  const Result e = RunCli("eval --truth " + Out("a") + "/plant.json --pred " + pred);
   EXPECT_EQ(e.code, 0) << e.output;
-  const Json m = pb::ParseJson(e.output, "eval output")["metrics"];
+  const pb::Json m = pb::ParseJson(e.output, "eval output")["metrics"];
   EXPECT_DOUBLE_EQ(m["cut_recall"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(m["cut_precision"].get<double>(), 1.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, GrowPresetsWritePreviewAndBadPresetsExit2) {
+  const Result ok = RunCli("grow grapevine --seed 2 preset=field_cane_pruned --out " + Out("p"));
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(Out("p") + "/preview.png"));
+  const pb::Json params = pb::ReadJsonFile(Out("p") + "/plant.json")["params"]["grapevine"];
+  EXPECT_EQ(params["preset"], "field_cane_pruned");
+  EXPECT_EQ(params["training"], "cane_pruned");
+  const Result bad = RunCli("grow grapevine --seed 2 preset=huge --out " + Out("q"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("preset = 'huge': unknown preset"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Out("q")));
+  // A preset's field overridden out of its bounds names the key.
+  const Result tight = RunCli("grow grapevine --seed 2 preset=vinum_potted cordon_arm_length=0.5 --out " + Out("r"));
+  EXPECT_EQ(tight.code, 2);
+  EXPECT_NE(tight.output.find("cordon_arm_length"), std::string::npos) << tight.output;
 }
 
 }  // namespace
