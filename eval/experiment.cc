@@ -35,8 +35,8 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
   std::vector<Vec3> targets;
   for (const auto& region : plant.regions) targets.push_back(region.anchor);
   const auto trajectory = sim::MakeTrajectory(config.trajectory, targets);
-  const CameraIntrinsics camera = config.camera.Intrinsics();
-  const sim::Dataset dataset = sim::RenderIdealDataset(renderer, camera, trajectory);
+  Rng sensor_rng = Rng::Stream(config.seed, uint64_t(index), "sensors");
+  const sim::Dataset dataset = sim::RenderDataset(renderer, config.sensors, trajectory, sensor_rng);
   ep.timing_s["render"] = Seconds(t0);
   ep.frames = int(dataset.sensors.frames.size());
 

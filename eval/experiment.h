@@ -15,6 +15,7 @@
 #include "plants/agronomy/spur_pruning.h"
 #include "plants/grapevine.h"
 #include "sim/camera.h"
+#include "sim/sensor_model.h"
 #include "sim/scene.h"
 #include "sim/trajectory.h"
 
@@ -38,7 +39,7 @@ struct ExperimentConfig {
   PlantSpec plant;
   agronomy::SpurPruningParams rules;  // shared by the ground truth and the pipeline
   sim::SceneParams scene;
-  sim::CameraParams camera;
+  sim::SensorParams sensors;  // camera (with depth model), segmentation, pose: top-level keys
   sim::TrajectoryParams trajectory;
   pipeline::PipelineParams pipeline;
   EvalParams eval;
@@ -51,7 +52,7 @@ struct ExperimentConfig {
     a("plant", plant, "plant generator");
     a("rules", rules, "pruning rules, for the ground truth and the pipeline alike");
     a("scene", scene, "scene assembly");
-    a("camera", camera, "camera");
+    sensors.Visit(a);
     a("trajectory", trajectory, "scan trajectory");
     a("pipeline", pipeline, "perception and pruning pipeline");
     a("eval", eval, "scoring");

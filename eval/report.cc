@@ -96,8 +96,9 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
   std::ostringstream os;
   os << "# prunebench run: " << config.name << "\n\n";
   os << "- " << VersionString() << "\n- root seed " << config.seed << ", " << result.episodes.size()
-     << " episodes, species " << config.plant.species << ", camera " << config.camera.preset << " "
-     << config.camera.width << "x" << config.camera.height << ", trajectory "
+     << " episodes, species " << config.plant.species << ", camera " << config.sensors.camera.preset << " "
+     << config.sensors.camera.width << "x" << config.sensors.camera.height << ", segmentation " << config.sensors.segmentation.preset
+     << ", poses " << config.sensors.pose.preset << ", trajectory "
      << config.trajectory.type << "\n- resolved configuration: `config.resolved.yaml`\n\n";
   os << "## Headline metrics\n\n| metric | value |\n|---|---|\n";
   for (const char* key : kHeadline) os << "| " << key << " | " << Cell(Get(result.metrics, key), 3) << " |\n";
