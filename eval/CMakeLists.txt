@@ -12,3 +12,5 @@ target_compile_definitions(prunebench_eval PRIVATE
 
 add_executable(prunebench main.cc)
 target_link_libraries(prunebench PRIVATE prunebench::eval CLI11::CLI11)
+# The program sits at build/prunebench, where the scripts and README expect it.
+set_target_properties(prunebench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -20,7 +20,7 @@ struct Result {
 };
 
 Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(PB_BINARY_DIR) + "/eval/prunebench " + args + " 2>&1";
+  const std::string cmd = std::string(PB_BINARY_DIR) + "/prunebench " + args + " 2>&1";
   Result r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
