@@ -5,8 +5,6 @@
 #include <iterator>
 #include <limits>
 #include <map>
-#include <cstdio>
-#include <cstdlib>
 
 #include "pipeline/neighbors.h"
 #include "pipeline/skeleton.h"
@@ -120,12 +118,13 @@ std::vector<Vec3> TouchingPoints(const PointStore& store, const PointGrid& grid,
 
 // Where a child starts on its parent (the child's axis is then extended from
 // its first point to that point on the parent's axis, as organs start on
-// their parent's axis, when it is within reach). Returns the length
-// prepended; sets *attach_s.
+// their parent's axis, when it is within reach). Sets *attach_s; returns
+// how far that moved the start of the axis' arc length (the part prepended
+// minus any vertices dropped behind the base).
 //  - Leaving the parent's side at a clear angle: the child's axis continued
 //    back (a parabola through its first 3 cm, as canes bend upright right
 //    after leaving) comes closest to the parent's axis there.
-//  - Leaving at a shallow angle (that ray is ill-posed): from the collar of
+//  - Leaving at a shallow angle (that curve is ill-posed): from the collar of
 //    the child's points touching the parent, whose centre (median projection
 //    on the parent's axis) sits r_parent * tan(elevation) beyond the base.
 //  - Continuing from the parent's end (a spur out of an arm's tip): the
@@ -189,13 +188,25 @@ double AttachToParent(const GraphOrgan& parent, const std::vector<Vec3>& touchin
   }
   const Vec3 base = pa.PointAt(*attach_s);
   const double r_parent = pa.Interpolate(parent.radius, *attach_s);
-  const double gap = (a0 - base).norm();
-  if (gap < 1e-6 || gap > 2.0 * r_parent + 2.0 * slice) return 0.0;
+  if ((a0 - base).norm() > 2.0 * r_parent + 2.0 * slice) return 0.0;
+  // Axis vertices behind the base (a child continuing out of its parent's
+  // end overlaps it a little) are dropped, so the axis does not fold back.
   std::vector<Vec3> pts = axis->points();
-  pts.insert(pts.begin(), base);
+  std::vector<double> r = *radius;
+  size_t first = 0;
+  while (first + 2 < pts.size() && (pts[first] - base).dot(pts[first + 1] - pts[first]) <= 0)
+    ++first;
+  const double dropped = axis->arc_lengths()[first];
+  pts.erase(pts.begin(), pts.begin() + first);
+  r.erase(r.begin(), r.begin() + first);
+  const double gap = (pts.front() - base).norm();
+  if (gap > 1e-6) {
+    pts.insert(pts.begin(), base);
+    r.insert(r.begin(), r.front());
+  }
   *axis = Polyline(pts);
-  radius->insert(radius->begin(), radius->front());
-  return gap;
+  *radius = r;
+  return gap - dropped;
 }
 
 // An organ under construction, with what a later refit needs.
@@ -206,6 +217,7 @@ struct Draft {
   std::vector<Vec3f> fit_points;       // points its axis and thickness are fitted on
   std::vector<int> fit_hints;          // rough-axis segment per fit point (-1: unknown)
   Polyline rough_axis;
+  Polyline fit_axis;                   // the fitted axis, before it is joined to the parent
   int alias = -1;                      // merged into this organ (-1: alive)
 };
 
@@ -216,10 +228,28 @@ void FitDraft(Draft* d, const std::vector<Draft>& drafts, const GraphParams& par
   tube.slice_length = params.slice_length;
   TubeFit fit = FitTube(d->fit_points, d->rough_axis, d->fit_hints, tube);
   GraphOrgan& organ = d->organ;
+  if (fit.axis.empty()) {
+    organ.axis = fit.axis;
+    return;
+  }
+  // The base is the end at the collar touching the parent (a short piece
+  // lying along its parent can come out of the geodesic order reversed).
+  if (!d->touching.empty()) {
+    Vec3 collar = Vec3::Zero();
+    for (const Vec3& p : d->touching) collar += p;
+    collar /= double(d->touching.size());
+    const auto& pts = fit.axis.points();
+    if ((pts.back() - collar).norm() + 1e-4 < (pts.front() - collar).norm()) {
+      const double length = fit.axis.length();
+      fit.axis = Polyline(std::vector<Vec3>(pts.rbegin(), pts.rend()));
+      std::reverse(fit.radius.begin(), fit.radius.end());
+      for (AxisCoords& c : fit.coords) c.s = length - c.s;
+    }
+  }
+  d->fit_axis = fit.axis;
   organ.axis = fit.axis;
   organ.radius = fit.radius;
   organ.attach_s = 0.0;
-  if (organ.axis.empty()) return;
   double shift = 0.0;
   if (organ.parent >= 0)
     shift = AttachToParent(drafts[organ.parent].organ, d->touching, params.slice_length,
@@ -227,8 +257,8 @@ void FitDraft(Draft* d, const std::vector<Draft>& drafts, const GraphParams& par
   organ.diameter = 2.0 * Median(organ.radius);
   if (organ.cls == SemanticClass::kCane) {
     // The rules' thickness: mean diameter over the basal span, from circle
-    // fits of the cane points (axis coordinates shifted by the part of the
-    // axis prepended inside the parent).
+    // fits of the cane points (axis coordinates shifted as the joining to
+    // the parent moved the axis' start).
     const double span = std::min(thickness_span, organ.axis.length());
     const ThicknessEstimate est =
         EstimateThickness(fit.coords, -shift, span - shift, params.thickness_segments);
@@ -249,13 +279,17 @@ void Reverse(WoodBranch* b) {
 // that something in front of it cut off, or its end cap) lies within the
 // tube of organ `base`, continued straight beyond its tip by up to 5 cm:
 // the 95th percentile of the orphan points' distances from that axis in
-// units of the base's tip radius, or a negative value when above 1.5 (plus
-// 1 mm of slack).
+// units of the base's radius (the larger of its tip and median radius), or
+// a negative value when above 1.5 (plus 2 mm of slack).
 double InTubeDistance(const GraphOrgan& base, const std::vector<Vec3f>& orphan_points) {
   constexpr double kReach = 0.05;  // m; longest hidden stretch bridged
   if (base.axis.empty() || orphan_points.empty()) return -1;
+  // Continued along the chord of its last 3 cm (steadier than the tip
+  // tangent of a short piece).
+  const double L = base.axis.length();
+  const Vec3 dir = (base.axis.PointAt(L) - base.axis.PointAt(std::max(0.0, L - 0.03))).normalized();
   std::vector<Vec3> ext = base.axis.points();
-  ext.push_back(ext.back() + kReach * base.axis.TangentAt(base.axis.length()));
+  ext.push_back(ext.back() + kReach * dir);
   const Polyline axis(ext);
   const size_t step = std::max<size_t>(1, orphan_points.size() / 300);
   std::vector<double> dist;
@@ -265,9 +299,9 @@ double InTubeDistance(const GraphOrgan& base, const std::vector<Vec3f>& orphan_p
     dist.push_back(d);
   }
   std::sort(dist.begin(), dist.end());
-  const double r = base.radius.back();
+  const double r = std::max(base.radius.back(), Median(base.radius));
   const double far = dist[dist.size() * 19 / 20];
-  return far <= 1.5 * r + 0.001 ? far / r : -1;
+  return far <= 1.5 * r + 0.002 ? far / r : -1;
 }
 
 }  // namespace
@@ -312,7 +346,8 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
       for (uint32_t g : contact.points) sources.push_back(g - off);
       std::vector<WoodBranch> branches =
           TraceBranches(wood, sources, params.slice_length, params.branch_min_length);
-      if (getenv("PB_DBG")) fprintf(stderr, "inst %d cls %d contact %d (%zu pts) branches %zu\n", inst.id, int(cls), contact.organ, contact.points.size(), branches.size());
+      // Canes cross and touch; the root zone (canes leaving the parent
+      // together) is two thirds of the shortest branch worth an organ.
       if (cls == SemanticClass::kCane)
         branches = PairCrossings(wood, branches, params.slice_length,
                                  2 * params.branch_min_length / 3);
@@ -337,7 +372,6 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
               at_tail.points.size() > at_head.points.size() ||
               (at_head.organ < 0 && at_tail.organ < 0 &&
                br.rough_axis.points().back().z() < br.rough_axis.points().front().z());
-          if (getenv("PB_DBG")) fprintf(stderr, "inst %d path %zu head %zu pts contact %d (%zu) tail %zu contact %d (%zu)\n", inst.id, b, head.size(), at_head.organ, at_head.points.size(), tail.size(), at_tail.organ, at_tail.points.size());
           if (tail_base) Reverse(&br);
           d.organ.parent = tail_base ? at_tail.organ : at_head.organ;
         } else if (b > 0) {
@@ -398,12 +432,14 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
       Draft& keep = drafts[best_k];
       Draft& gone = drafts[best_o];
       // Refit on both point sets, starting from the parented organ's axis
-      // continued to the far end of the orphan.
-      std::vector<Vec3> axis = keep.organ.axis.points();
-      double far = 0.0;
-      const Vec3 t = keep.organ.axis.TangentAt(keep.organ.axis.length());
-      for (const Vec3f& p : gone.fit_points) far = std::max(far, (p.cast<double>() - axis.back()).dot(t));
-      if (far > 1e-3) axis.push_back(axis.back() + far * t);
+      // followed by the orphan's, its nearer end first.
+      std::vector<Vec3> axis = keep.fit_axis.points();
+      std::vector<Vec3> more = gone.fit_axis.points();
+      if ((more.back() - axis.back()).norm() < (more.front() - axis.back()).norm())
+        std::reverse(more.begin(), more.end());
+      const Vec3 t = keep.fit_axis.TangentAt(keep.fit_axis.length());
+      for (const Vec3& p : more)
+        if ((p - axis.back()).dot(t) > 1e-3) axis.push_back(p);
       keep.rough_axis = Polyline(axis);
       keep.fit_points.insert(keep.fit_points.end(), gone.fit_points.begin(), gone.fit_points.end());
       keep.fit_hints.assign(keep.fit_points.size(), -1);

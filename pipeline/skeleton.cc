@@ -232,9 +232,10 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
       if (dist[k] == kInf && (best < 0 || nodes[k].z() < nodes[best].z())) best = k;
     return best;
   };
-  // Sources in separate patches (a cane touching its spur at its base and
-  // again higher up): the root is the patch at an end of the organ, the one
-  // from which the organ reaches farthest.
+  // Sources in separate patches: roots are the patches at an end of the
+  // organ, from which it reaches (nearly) farthest, not a touch half-way
+  // along (a cane brushing its spur again higher up).
+  std::vector<char> is_source(m, 0);  // a root of the trace
   std::vector<int> source_nodes;
   for (uint32_t i : sources)
     if (i < n) source_nodes.push_back(node_of[i]);
@@ -260,9 +261,8 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
           }
       }
     }
-    size_t root_patch = 0;
+    std::vector<double> reach(patches.size(), 0.0);
     if (patches.size() > 1) {
-      double best_reach = -1;
       for (size_t p = 0; p < patches.size(); ++p) {
         std::fill(dist.begin(), dist.end(), kInf);
         for (int k : patches[p]) {
@@ -270,24 +270,27 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
           queue.emplace(0.0, k);
         }
         run();
-        double reach = 0;
         for (double d : dist)
-          if (d != kInf) reach = std::max(reach, d);
-        if (reach > best_reach) {
-          best_reach = reach;
-          root_patch = p;
-        }
+          if (d != kInf) reach[p] = std::max(reach[p], d);
       }
       std::fill(dist.begin(), dist.end(), kInf);
     }
-    for (int k : patches[root_patch]) {
-      dist[k] = 0.0;
-      queue.emplace(0.0, k);
+    // Patches that reach nearly as far are ends too: bases of several canes
+    // that touch one another near the parent.
+    const double best_reach = *std::max_element(reach.begin(), reach.end());
+    for (size_t p = 0; p < patches.size(); ++p) {
+      if (reach[p] < 0.9 * best_reach) continue;
+      for (int k : patches[p]) {
+        dist[k] = 0.0;
+        is_source[k] = 1;
+        queue.emplace(0.0, k);
+      }
     }
   }
   if (queue.empty()) {
     const int k = lowest_unreached();
     dist[k] = 0.0;
+    is_source[k] = 1;
     queue.emplace(0.0, k);
   }
   run();
@@ -313,6 +316,7 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
     comp[k] = comp_of_root[r];
   }
   std::vector<int> comp_bin(nc, 0);
+  std::vector<char> comp_source(nc, 0);
   std::vector<double> dmax(nc, 0.0), dmin(nc, kInf);
   std::vector<Vec3> csum(nc, Vec3::Zero());
   std::vector<int> cpoints(nc, 0);
@@ -323,6 +327,7 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
     dmin[c] = std::min(dmin[c], dist[k]);
     csum[c] += sum[k];
     cpoints[c] += count[k];
+    comp_source[c] |= is_source[k];
   }
 
   // Each piece's parent: the linked piece of the nearest lower slice that
@@ -360,6 +365,7 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
     int parent_branch = -1;
     int parent_pos = 0;
     double length = 0.0;
+    bool from_root = false;
   };
   std::vector<Build> builds;
   for (int c : order) {
@@ -381,7 +387,8 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
         axis_pos[path[k]] = int(k);
       }
       builds.push_back({path, junction >= 0 ? assigned[junction] : -1,
-                        junction >= 0 ? axis_pos[junction] : 0, length});
+                        junction >= 0 ? axis_pos[junction] : 0, length,
+                        junction < 0 && comp_source[path.front()]});
     } else {
       const int b = junction >= 0 ? assigned[junction] : 0;
       const int pos = junction >= 0 ? axis_pos[junction] : 0;
@@ -398,7 +405,7 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
     WoodBranch& br = out[b];
     br.parent_branch = builds[b].parent_branch;
     br.parent_pos = builds[b].parent_pos;
-    br.from_root = b == 0;
+    br.from_root = b == 0 || builds[b].from_root;
     br.length = builds[b].length;
     // One rough-axis vertex per piece of the path (kept so that a point's
     // hint is also its position along the path).
@@ -510,43 +517,6 @@ std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
       }
     }
   }
-  // The stretch before a junction beside the root holds the bases of all
-  // the canes leaving there: give each of its points to the nearest of them
-  // (by the line through the first 1.5 cm of each).
-  const int lead = std::max(1, int(std::round(0.015 / slice)));
-  for (const Junction& J : junctions) {
-    if (!J.root) continue;
-    int shared = -1;
-    std::vector<int> leaving;
-    for (size_t k = 0; k < J.pieces.size(); ++k) {
-      if (J.outward[k]) leaving.push_back(J.pieces[k]);
-      else shared = J.pieces[k];
-    }
-    if (shared < 0 || leaving.empty()) continue;
-    std::vector<Vec3> origin, dir;
-    for (int p : leaving) {
-      const auto& ax = branches[pieces[p].branch].rough_axis.points();
-      const Vec3 a = ax[pieces[p].lo], b = ax[std::min(pieces[p].lo + lead, pieces[p].hi)];
-      origin.push_back(a);
-      dir.push_back((b - a).norm() > 1e-9 ? Vec3((b - a).normalized()) : Vec3::Zero());
-    }
-    for (const auto& [i, h] : piece_points[shared]) {
-      const Vec3 q = points[i].cast<double>();
-      size_t best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < leaving.size(); ++k) {
-        const Vec3 w = q - origin[k];
-        const double d = (w - w.dot(dir[k]) * dir[k]).norm();
-        if (d < best_d) {
-          best_d = d;
-          best = k;
-        }
-      }
-      piece_points[leaving[best]].emplace_back(i, pieces[leaving[best]].lo);
-    }
-    piece_points[shared].clear();
-  }
-
   // Pair the pieces at each junction: per piece a tube fit over 1.2 to
   // 4 cm from the junction (nearer, the canes' points mix) gives the
   // direction away from the junction and the radius.
@@ -687,7 +657,8 @@ std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
       const bool start_side = entry == st.forward;
       const int j = start_side ? P.start_junction : P.end_junction;
       if (j >= 0) return junctions[j].root;
-      return start_side && st.piece == pieces_of_branch[0].front();
+      return start_side && st.piece == pieces_of_branch[P.branch].front() &&
+             branches[P.branch].from_root;
     };
     if (at_root(steps.front(), true)) {
       path.from_root = true;
@@ -715,6 +686,68 @@ std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
       q = prev;
     }
     walk(q, fwd);
+  }
+  // Canes leaving the root together share its first slices: each point
+  // within `root_zone` of the root goes to the cane that reaches it first
+  // along the surface, by a Dijkstra from every cane's points beyond the
+  // root zone (each cane's surface leads back to its own base; the other
+  // cane only through where they touch).
+  {
+    const int k1 = std::max(1, int(std::round(root_zone / slice)));
+    std::vector<uint32_t> idx;
+    std::vector<int> label;  // path of a labelled point, -1 for root-zone points
+    std::vector<size_t> rooted;
+    for (size_t p = 0; p < out.size(); ++p)
+      if (out[p].from_root) rooted.push_back(p);
+    if (rooted.size() > 1) {
+      for (size_t p : rooted)
+        for (size_t i = 0; i < out[p].points.size(); ++i) {
+          idx.push_back(out[p].points[i]);
+          label.push_back(out[p].hints[i] < k1 ? -1 : int(p));
+        }
+      std::vector<Vec3f> pts(idx.size());
+      for (size_t i = 0; i < idx.size(); ++i) pts[i] = points[idx[i]];
+      const double radius = 0.75 * slice;
+      const PointGrid grid(pts, radius);
+      std::vector<double> dist(pts.size(), kInf);
+      std::vector<int> owner(label);
+      using Item = std::pair<double, uint32_t>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+      for (uint32_t i = 0; i < pts.size(); ++i)
+        if (label[i] >= 0) {
+          dist[i] = 0.0;
+          queue.emplace(0.0, i);
+        }
+      while (!queue.empty()) {
+        const auto [d, i] = queue.top();
+        queue.pop();
+        if (d > dist[i]) continue;
+        grid.ForEachNeighborOf(
+            i, radius,
+            [&](uint32_t j, float d2) {
+              const double nd = d + std::sqrt(double(d2));
+              if (label[j] < 0 && nd < dist[j]) {
+                dist[j] = nd;
+                owner[j] = owner[i];
+                queue.emplace(nd, j);
+              }
+            },
+            [](uint32_t) { return false; });
+      }
+      std::vector<std::vector<uint32_t>> new_points(out.size());
+      std::vector<std::vector<int>> new_hints(out.size());
+      size_t k = 0;
+      for (size_t p : rooted)
+        for (size_t i = 0; i < out[p].points.size(); ++i, ++k) {
+          const int to = owner[k] >= 0 ? owner[k] : int(p);
+          new_points[to].push_back(out[p].points[i]);
+          new_hints[to].push_back(to == int(p) ? out[p].hints[i] : 0);
+        }
+      for (size_t p : rooted) {
+        out[p].points = std::move(new_points[p]);
+        out[p].hints = std::move(new_hints[p]);
+      }
+    }
   }
   // Paths that are empty (pieces without points) are dropped.
   std::erase_if(out, [](const WoodBranch& b) { return b.points.empty(); });
@@ -766,6 +799,7 @@ TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
   TubeFit fit;
   const double slice = options.slice_length;
   Polyline axis = rough_axis;
+  bool hints_valid = true;
   if (Distinct(axis.points()).size() < 2 || points.empty()) {
     std::vector<uint32_t> all(points.size());
     std::iota(all.begin(), all.end(), 0u);
@@ -774,7 +808,26 @@ TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
                                           ? Vec3(points[0].cast<double>())
                                           : rough_axis.points()[0]);
   }
-  std::vector<int> hint = hints;
+  // A rough axis that doubles back (a vertex where it turns by more than
+  // 90 degrees) would fold the fit: drop such vertices.
+  {
+    std::vector<Vec3> v = Distinct(axis.points());
+    bool changed = false;
+    for (size_t i = 1; i + 1 < v.size();) {
+      if ((v[i] - v[i - 1]).dot(v[i + 1] - v[i]) < 0) {
+        v.erase(v.begin() + i);
+        changed = true;
+        if (i > 1) --i;
+      } else {
+        ++i;
+      }
+    }
+    if (changed && v.size() >= 2) {
+      axis = Polyline(v);
+      hints_valid = false;
+    }
+  }
+  std::vector<int> hint = hints_valid ? hints : std::vector<int>();
   hint.resize(points.size(), -1);
   std::vector<double> radius;
   std::vector<bool> measured;

@@ -51,14 +51,14 @@ struct WoodBranch {
   int parent_branch = -1;        // branch it grows from (-1: none)
   int parent_pos = 0;            // rough_axis vertex of the parent where it joins
   double length = 0.0;           // geodesic length (m)
-  bool from_root = false;        // starts at the traced root (branch 0, or PairCrossings paths)
+  bool from_root = false;        // starts at a root of the trace (branch 0 always)
 };
 
 // Orders `points` by geodesic distance from `sources` (indices; empty: the
 // lowest point, since vine organs grow up from their base) on a radius
-// graph over a voxel-downsampled copy (sources in separate patches: only the
-// patch from which the organ reaches farthest, i.e. the one at an end),
-// slices the distance every `slice`
+// graph over a voxel-downsampled copy (sources in separate patches: the
+// patches from which the organ reaches (nearly, 90 %) farthest, i.e. those at
+// an end, not a touch half-way along), slices the distance every `slice`
 // metres, splits slices into connected pieces and links them into a tree.
 // The longest path is branch 0; side paths longer than `min_branch_length`
 // become further branches, shorter ones (buds, bumps) stay with their branch.
@@ -72,11 +72,11 @@ std::vector<WoodBranch> TraceBranches(const std::vector<Vec3f>& points,
 // pairs that continue each other best: nearly opposite directions away from
 // the junction and similar radii (both from a tube fit of each piece beside
 // the junction), so each cane runs through the crossing. Junctions within
-// `root_zone` metres of the root are left alone (canes leaving one spur).
-// The path holding the root comes first. Paths that start at the root or
-// at a junction beside it have from_root set and run from there; the others
-// (canes met at a crossing) run from an arbitrary end. parent_branch is -1
-// for all.
+// `root_zone` metres of the root are left alone: canes leaving one parent
+// together, each of which starts at the root (from_root); their points
+// within root_zone of it go to the cane that reaches them first along the
+// surface. The other paths (canes met at a crossing) run from an arbitrary
+// end. parent_branch is -1 for all; hints index the path's rough axis.
 std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
                                       const std::vector<WoodBranch>& branches, double slice,
                                       double root_zone);

@@ -32,7 +32,7 @@ int MatchCane(const testing::SpurRegion& truth, const GraphOrgan& organ) {
 // Checks the graph of a spur region against its truth: one region on the
 // spur, canes in basal order, thickness, nodes in order at the right place.
 void ExpectRegionMatches(const PlantGraph& graph, const testing::SpurRegion& truth,
-                         double diameter_tol, double node_tol) {
+                         double diameter_tol, double node_tol, double base_tol = 0.004) {
   ASSERT_EQ(graph.regions.size(), 1u);
   const agronomy::GraphRegion& region = graph.regions[0];
   const GraphOrgan& spur = graph.organ(region.base_organ);
@@ -49,7 +49,7 @@ void ExpectRegionMatches(const PlantGraph& graph, const testing::SpurRegion& tru
     ASSERT_EQ(MatchCane(truth, cane), int(k));  // basal cane first
     EXPECT_NEAR(cane.diameter, truth.cane_diameters[k], diameter_tol);
     // The base sits on the spur axis where the cane starts.
-    EXPECT_LT((cane.axis.points().front() - truth.cane_axes[k].front()).norm(), 0.004);
+    EXPECT_LT((cane.axis.points().front() - truth.cane_axes[k].front()).norm(), base_tol);
     const std::vector<int> nodes = graph.ChildrenOfClass(cane.id, SemanticClass::kNode);
     ASSERT_EQ(nodes.size(), truth.node_s[k].size());
     for (size_t n = 0; n < nodes.size(); ++n) {
@@ -171,6 +171,44 @@ TEST(OrganGraph, CrossingCanesOfTwoSpursAreSeparated) {
     EXPECT_LT((cane.axis.points().front() - truth.front()).norm(), 0.004);
     EXPECT_LT((cane.axis.points().back() - truth.back()).norm(), 0.01);
   }
+}
+
+}  // namespace
+}  // namespace pb::pipeline
+
+namespace pb::pipeline {
+namespace {
+
+// Two canes of one spur leaving it on the same side, joined near their
+// bases by a basal bud (cane-class, as the renderer labels basal buds): one
+// instance, yet two canes in basal order, each based where it leaves the
+// spur.
+TEST(OrganGraph, CanesJoinedAtTheirBasesStaySeparateAndOrdered) {
+  testing::SpurRegion truth = testing::MakeSpurRegion({});
+  const double top = 0.95 + 0.019;
+  const std::vector<double> diameters = {0.0080, 0.0070};
+  const Vec3 dirs[] = {Vec3(1, 0.3, 0), Vec3(0.8, 0.7, 0)};
+  for (int c = 0; c < 2; ++c) {
+    const Vec3 start(0, 0, top + 0.008 + 0.018 * c);
+    truth.cane_axes.push_back(
+        testing::BentAxis(start, dirs[c], 0.012 + 0.5 * diameters[c], 0.02, 0.22, 0.002));
+    truth.cane_diameters.push_back(diameters[c]);
+    truth.scene.tubes.push_back({truth.cane_axes.back(), 0.5 * diameters[c], SemanticClass::kCane});
+    truth.node_s.emplace_back();
+    truth.node_centres.emplace_back();
+  }
+  // The bud between the two, touching both.
+  const Vec3 bud = 0.5 * (testing::PointAlong(truth.cane_axes[0], 0.013) +
+                          testing::PointAlong(truth.cane_axes[1], 0.013));
+  truth.scene.balls.push_back({bud, 0.005, SemanticClass::kCane});
+  const std::vector<Instance> instances = ClusterInstances(ThreeViews(truth.scene), {});
+  ASSERT_EQ(std::count_if(instances.begin(), instances.end(),
+                          [](const Instance& i) { return i.cls == SemanticClass::kCane; }),
+            1);
+  const PlantGraph graph = BuildOrganGraph(instances, {}, 0.15);
+  // The bud sits on the upper cane's base and pulls it down by up to 1.5 cm;
+  // still above the lower cane's base, so the order holds.
+  ExpectRegionMatches(graph, truth, 0.0002, 0.003, 0.015);
 }
 
 }  // namespace
