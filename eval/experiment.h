@@ -24,11 +24,14 @@ namespace pb::eval {
 struct PlantSpec {
   std::string species = "grapevine";
   plants::GrapevineParams grapevine;
+  // The truth of cane_pruned vines; spur_cordon vines use the experiment's rules.
+  agronomy::CanePruningParams cane_rules;
 
   template <class A>
   void Visit(A& a) {
     a("species", species, "plant species", Choices{"grapevine"});
     a("grapevine", grapevine, "grapevine generator");
+    a("cane_rules", cane_rules, "gentle-pruning rules for the truth of cane_pruned vines");
   }
 };
 

@@ -29,6 +29,11 @@ Json OrganToJson(const Organ& o) {
   j["class"] = std::string(ClassName(o.cls));
   j["parent"] = o.parent;
   j["attach_s"] = o.attach_s;
+  // Attributes appear only when set, so documents without them round-trip.
+  if (o.wood_age != 0) j["wood_age"] = o.wood_age;
+  if (o.dry) j["dry"] = true;
+  if (o.broken) j["broken"] = true;
+  if (o.wound) j["wound"] = true;
   if (IsTubular(o)) {
     Json sk = Json::array();
     for (const auto& p : o.skeleton) sk.push_back(Json::array({p[0], p[1], p[2], p[3]}));
@@ -37,12 +42,17 @@ Json OrganToJson(const Organ& o) {
   }
   j["position"] = Vec3ToJson(o.position);
   j["radius"] = o.radius;
-  // Nodes always carry bud and rank; other point organs only when set, so the
-  // document round-trips without inventing fields.
+  // Nodes always carry bud and rank; other point organs only when set.
   if (o.cls == SemanticClass::kNode || !o.bud_direction.isZero(0.0))
     j["bud_direction"] = Vec3ToJson(o.bud_direction);
+  if (!o.bud.empty()) j["bud"] = o.bud;
   if (o.cls == SemanticClass::kNode || o.rank != 0) j["rank"] = o.rank;
+  if (o.basal) j["basal"] = true;
   return j;
+}
+
+bool OptionalBool(const Json& j, const char* key, const std::string& where) {
+  return j.contains(key) && agronomy::JsonBool(j, key, where);
 }
 
 Organ OrganFromJson(const Json& j, const std::string& where) {
@@ -56,6 +66,13 @@ Organ OrganFromJson(const Json& j, const std::string& where) {
   o.cls = *parsed;
   o.parent = int(JsonInt(j, "parent", where));
   o.attach_s = JsonNumber(j, "attach_s", where);
+  if (j.contains("wood_age")) {
+    o.wood_age = int(JsonInt(j, "wood_age", where));
+    if (o.wood_age < 0) throw InputError(where + ": field 'wood_age' must not be negative");
+  }
+  o.dry = OptionalBool(j, "dry", where);
+  o.broken = OptionalBool(j, "broken", where);
+  o.wound = OptionalBool(j, "wound", where);
   if (j.contains("skeleton")) {
     const Json& sk = j["skeleton"];
     if (!sk.is_array() || sk.size() < 2)
@@ -76,8 +93,54 @@ Organ OrganFromJson(const Json& j, const std::string& where) {
   if (o.radius < 0) throw InputError(where + ": field 'radius' must not be negative");
   if (o.cls == SemanticClass::kNode || j.contains("bud_direction"))
     o.bud_direction = JsonVec3(j, "bud_direction", where);
+  if (j.contains("bud")) {
+    o.bud = JsonString(j, "bud", where);
+    if (o.bud != "up" && o.bud != "down" && o.bud != "side")
+      throw InputError(where + ": field 'bud' = '" + o.bud + "': expected up, down or side");
+  }
   if (o.cls == SemanticClass::kNode || j.contains("rank")) o.rank = int(JsonInt(j, "rank", where));
+  o.basal = OptionalBool(j, "basal", where);
   return o;
+}
+
+Json TrellisToJson(const Trellis& t) {
+  Json wires = Json::array();
+  for (const Wire& w : t.wires)
+    wires.push_back(Json{{"name", w.name}, {"y", w.y}, {"z", w.z}, {"diameter", w.diameter}});
+  return Json{{"vine_spacing", t.vine_spacing}, {"row_spacing", t.row_spacing},
+              {"post_diameter", t.post_diameter}, {"post_height", t.post_height},
+              {"vines_per_post", t.vines_per_post}, {"pot_diameter", t.pot_diameter},
+              {"pot_height", t.pot_height}, {"wires", std::move(wires)}};
+}
+
+Trellis TrellisFromJson(const Json& j, const std::string& where) {
+  Trellis t;
+  auto non_negative = [&](const char* key) {
+    const double v = JsonNumber(j, key, where);
+    if (v < 0) throw InputError(where + ": field '" + key + "' must not be negative");
+    return v;
+  };
+  t.vine_spacing = non_negative("vine_spacing");
+  t.row_spacing = non_negative("row_spacing");
+  t.post_diameter = non_negative("post_diameter");
+  t.post_height = non_negative("post_height");
+  t.pot_diameter = non_negative("pot_diameter");
+  t.pot_height = non_negative("pot_height");
+  t.vines_per_post = int(JsonInt(j, "vines_per_post", where));
+  if (t.vines_per_post < 1) throw InputError(where + ": field 'vines_per_post' must be at least 1");
+  const Json& wires = JsonField(j, "wires", where);
+  if (!wires.is_array()) throw InputError(where + ": field 'wires' must be an array");
+  for (size_t i = 0; i < wires.size(); ++i) {
+    const std::string at = where + " wire " + std::to_string(i);
+    Wire w;
+    w.name = JsonString(wires[i], "name", at);
+    w.y = JsonNumber(wires[i], "y", at);
+    w.z = JsonNumber(wires[i], "z", at);
+    w.diameter = JsonNumber(wires[i], "diameter", at);
+    if (!(w.diameter > 0)) throw InputError(at + ": field 'diameter' must be positive");
+    t.wires.push_back(std::move(w));
+  }
+  return t;
 }
 
 // --- surface sampling shared by the PLY and OBJ writers ---------------------
@@ -141,6 +204,11 @@ agronomy::PlantGraph ToPlantGraph(const PlantModel& plant, double thickness_span
       g.position = o.position;
       g.diameter = 2.0 * o.radius;
     }
+    g.wood_age = o.wood_age;
+    g.dry = o.dry;
+    g.broken = o.broken;
+    g.basal = o.basal;
+    g.bud_direction = o.bud_direction;
     graph.organs.push_back(std::move(g));
   }
   graph.regions = plant.regions;
@@ -165,6 +233,7 @@ Json PlantToJson(const PlantModel& plant) {
   }
   j["pruning_regions"] = std::move(regions);
   j["cuts"] = agronomy::CutsToJson(plant.cuts);
+  if (plant.trellis) j["trellis"] = TrellisToJson(*plant.trellis);
   return j;
 }
 
@@ -228,7 +297,34 @@ PlantModel PlantFromJson(const Json& j, const std::string& where) {
   plant.cuts = agronomy::CutsFromJson(JsonField(j, "cuts", where), where);
   for (const auto& c : plant.cuts)
     organ_ref(c.organ, where + ": cut " + std::to_string(c.id), "organ", false);
+  if (j.contains("trellis")) plant.trellis = TrellisFromJson(j["trellis"], where + ": trellis");
   return plant;
+}
+
+std::vector<double> PostPositions(const Trellis& trellis, double x_lo, double x_hi) {
+  std::vector<double> xs;
+  const double period = trellis.vine_spacing * trellis.vines_per_post;
+  if (!(period > 0) || !(x_hi >= x_lo)) return xs;
+  const double first = 0.5 * trellis.vine_spacing;
+  for (double k = std::ceil((x_lo - first) / period); first + k * period <= x_hi; k += 1)
+    xs.push_back(first + k * period);
+  return xs;
+}
+
+PlantModel Translated(const PlantModel& plant, const Vec3& offset) {
+  PlantModel out = plant;
+  for (Organ& o : out.organs) {
+    for (auto& q : o.skeleton) q.head<3>() += offset;
+    if (o.skeleton.empty()) o.position += offset;
+  }
+  for (auto& r : out.regions) r.anchor += offset;
+  for (auto& c : out.cuts) c.position += offset;
+  if (out.trellis)
+    for (Wire& w : out.trellis->wires) {
+      w.y += offset.y();
+      w.z += offset.z();
+    }
+  return out;
 }
 
 PlantModel ReadPlantJson(const std::filesystem::path& path) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,14 @@
 #include "plants/agronomy/plant_graph.h"
 
 namespace pb::plants {
+
+// Bud geometry relative to a count node's swelling radius: the scene draws
+// it, the generator keeps canes clear of it.
+inline constexpr double kBudRadiusScale = 0.45;
+inline constexpr double kBudOffsetScale = 0.9;  // centre offset; the bud pokes out of the node
+// A basal bud is a sphere of radius Organ::radius centred this many radii
+// off the cane axis toward bud_direction.
+inline constexpr double kBasalBudOffsetScale = 1.6;
 
 struct Organ {
   int id = -1;  // index into PlantModel::organs
@@ -24,8 +33,39 @@ struct Organ {
   Vec3 position = Vec3::Zero();
   double radius = 0.0;
   Vec3 bud_direction = Vec3::Zero();
-  int rank = 0;  // nodes: count node number from the base (1 = first)
+  int rank = 0;  // nodes: count node number from the base (1 = first), 0 for a basal bud
+  // Wood and bud attributes (grapevine); written to plant.json when set.
+  int wood_age = 0;     // years: 1 one-year-old cane, 2 two-year-old wood, ...; 0 unset
+  bool dry = false;     // dead wood
+  bool broken = false;  // a cane snapped along its length
+  bool wound = false;   // the organ ends in an old pruning wound
+  bool basal = false;   // nodes: a basal bud below the count nodes
+  std::string bud;      // nodes: "up", "down" or "side" (agronomy::ClassifyBud); empty if unset
 };
+
+// A trellis wire, straight along the row (x) at (y, z).
+struct Wire {
+  std::string name;  // "cordon", "catch_1_front", ...
+  double y = 0.0, z = 0.0;
+  double diameter = 0.0025;
+};
+
+// The vine's trellis and its place in the row: the scene draws the wires
+// along the whole row and posts between vines, and places neighbours.
+struct Trellis {
+  double vine_spacing = 0.0;  // m between vines along the row
+  double row_spacing = 0.0;   // m between rows
+  std::vector<Wire> wires;
+  double post_diameter = 0.0;  // m
+  double post_height = 0.0;    // m above the ground
+  int vines_per_post = 1;      // a post after every this many vines
+  double pot_diameter = 0.0;   // m; 0: the vine grows in the ground
+  double pot_height = 0.0;     // m
+};
+
+// x of the posts within [x_lo, x_hi] for a vine at x = 0: one after every
+// vines_per_post vines, the first half a vine spacing to its +x side.
+std::vector<double> PostPositions(const Trellis& trellis, double x_lo, double x_hi);
 
 struct PlantModel {
   std::string species;  // "grapevine" | "pepper"
@@ -34,7 +74,11 @@ struct PlantModel {
   std::vector<Organ> organs;
   std::vector<agronomy::GraphRegion> regions;
   std::vector<agronomy::Cut> cuts;
+  std::optional<Trellis> trellis;  // none for plants without one (pots, hand-made tests)
 };
+
+// The plant moved by `offset` (organs, regions, cuts, trellis wires).
+PlantModel Translated(const PlantModel& plant, const Vec3& offset);
 
 // The true plant graph: axes and radii from the skeletons, cane diameters by
 // agronomy::MeanBasalDiameter over `thickness_span`.

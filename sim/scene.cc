@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -12,12 +13,7 @@
 namespace pb::sim {
 namespace {
 
-// Bud size and position relative to its node's swelling.
-constexpr double kBudRadiusScale = 0.45;
-constexpr double kBudOffsetScale = 0.9;  // centre offset; the bud pokes out of the node
-// Cordon segments steeper than this are the rise from the trunk head, which
-// the wire does not support.
-constexpr double kMaxWireSupportSlope = 0.35;  // tan(~20 deg)
+constexpr int kPotSides = 24;
 
 bool IsTubular(SemanticClass c) {
   switch (c) {
@@ -34,14 +30,13 @@ bool IsTubular(SemanticClass c) {
   }
 }
 
-uint16_t InstanceOf(const plants::Organ& organ) {
-  PB_CHECK(organ.id >= 0 && organ.id < 65535,
-           "organ id " + std::to_string(organ.id) + " does not fit a 16-bit instance id");
-  return uint16_t(organ.id + 1);
+uint16_t InstanceOf(int organ_id) {
+  PB_CHECK(organ_id >= 0 && organ_id < 65535,
+           "organ id " + std::to_string(organ_id) + " does not fit a 16-bit instance id");
+  return uint16_t(organ_id + 1);
 }
 
-// Centre of the plant's footprint in x and y (the ground and the wire are
-// centred on it).
+// Centre of the plant's footprint in x and y (the ground is centred on it).
 Eigen::Vector2d FootprintCentre(const plants::PlantModel& plant) {
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
@@ -57,91 +52,149 @@ Eigen::Vector2d FootprintCentre(const plants::PlantModel& plant) {
   return 0.5 * (lo + hi);
 }
 
-// The wire under the cordon arms: the lowest underside of the near-horizontal
-// cordon segments, at the cordon's mean y. Empty when there is no cordon.
-std::optional<Tube> CordonWire(const SceneParams& params, const plants::PlantModel& plant,
-                               double centre_x) {
-  const double wire_r = 0.5 * params.wire_diameter;
-  double underside = std::numeric_limits<double>::infinity();
-  double y_sum = 0.0;
-  int y_count = 0;
-  double all_underside = underside;
-  for (const auto& organ : plant.organs) {
-    if (organ.cls != SemanticClass::kCordon) continue;
-    const auto& sk = organ.skeleton;
-    for (size_t i = 0; i < sk.size(); ++i) {
-      all_underside = std::min(all_underside, sk[i].z() - sk[i].w());
-      y_sum += sk[i].y();
-      ++y_count;
-    }
-    for (size_t i = 0; i + 1 < sk.size(); ++i) {
-      const Eigen::Vector4d d = sk[i + 1] - sk[i];
-      const double run = std::hypot(d.x(), d.y());
-      if (std::abs(d.z()) > kMaxWireSupportSlope * run) continue;
-      underside = std::min({underside, sk[i].z() - sk[i].w(), sk[i + 1].z() - sk[i + 1].w()});
-    }
-  }
-  if (y_count == 0) return std::nullopt;
-  // A cordon without a horizontal stretch still gets its wire under its lowest point.
-  if (!std::isfinite(underside)) underside = all_underside;
-  const float z = float(underside - wire_r);
-  const float y = float(y_sum / y_count);
-  const float half = float(0.5 * params.wire_length);
-  Tube wire;
-  wire.points = {Eigen::Vector4f(float(centre_x) - half, y, z, float(wire_r)),
-                 Eigen::Vector4f(float(centre_x) + half, y, z, float(wire_r))};
-  wire.cls = ToId(SemanticClass::kWire);
-  wire.instance = 0;
-  return wire;
-}
-
-Mesh GroundPlane(double size, const Eigen::Vector2d& centre) {
-  const float h = float(0.5 * size);
-  const float x = float(centre.x()), y = float(centre.y());
-  Mesh ground;
-  ground.vertices = {Vec3f(x - h, y - h, 0.0f), Vec3f(x + h, y - h, 0.0f),
-                     Vec3f(x + h, y + h, 0.0f), Vec3f(x - h, y + h, 0.0f)};
-  ground.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)};
-  ground.cls = ToId(SemanticClass::kGround);
-  ground.instance = 0;
-  return ground;
-}
-
-}  // namespace
-
-Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant) {
-  Scene scene;
+// The organs of one plant; `target` plants label instances, others 0.
+void AddPlant(const plants::PlantModel& plant, bool target, Scene* scene) {
   for (const auto& organ : plant.organs) {
     if (IsTubular(organ.cls) && organ.skeleton.size() >= 2) {
       Tube tube;
       tube.points.reserve(organ.skeleton.size());
       for (const auto& s : organ.skeleton) tube.points.push_back(s.cast<float>());
       tube.cls = ToId(organ.cls);
-      tube.instance = InstanceOf(organ);
-      scene.tubes.push_back(std::move(tube));
+      tube.instance = target ? InstanceOf(organ.id) : 0;
+      scene->tubes.push_back(std::move(tube));
     } else if (organ.cls == SemanticClass::kNode && organ.radius > 0.0) {
-      const uint16_t instance = InstanceOf(organ);
+      const Vec3 dir =
+          organ.bud_direction.norm() > 1e-9 ? Vec3(organ.bud_direction.normalized()) : Vec3::Zero();
+      if (organ.basal) {
+        Sphere bud;
+        bud.center = (organ.position + plants::kBasalBudOffsetScale * organ.radius * dir).cast<float>();
+        bud.radius = float(organ.radius);
+        bud.cls = ToId(SemanticClass::kCane);
+        bud.instance = target && organ.parent >= 0 ? InstanceOf(organ.parent) : 0;
+        scene->spheres.push_back(bud);
+        continue;
+      }
       Sphere node;
       node.center = organ.position.cast<float>();
       node.radius = float(organ.radius);
       node.cls = ToId(SemanticClass::kNode);
-      node.instance = instance;
-      scene.spheres.push_back(node);
-      if (organ.bud_direction.norm() > 1e-9) {
+      node.instance = target ? InstanceOf(organ.id) : 0;
+      scene->spheres.push_back(node);
+      if (dir.norm() > 0) {
         Sphere bud = node;
-        bud.center = (organ.position +
-                      kBudOffsetScale * organ.radius * organ.bud_direction.normalized())
-                         .cast<float>();
-        bud.radius = float(kBudRadiusScale * organ.radius);
-        scene.spheres.push_back(bud);
+        bud.center = (organ.position + plants::kBudOffsetScale * organ.radius * dir).cast<float>();
+        bud.radius = float(plants::kBudRadiusScale * organ.radius);
+        scene->spheres.push_back(bud);
       }
     }
     // Other organs (pepper leaf and fruit surfaces) have no representation yet.
   }
+}
+
+// A closed cylinder standing on the ground (a pot).
+Mesh Cylinder(const Vec3& base, double radius, double height, SemanticClass cls) {
+  Mesh m;
+  m.cls = ToId(cls);
+  for (int ring = 0; ring < 2; ++ring)
+    for (int k = 0; k < kPotSides; ++k) {
+      const double a = 2 * std::numbers::pi * k / kPotSides;
+      m.vertices.push_back(
+          (base + Vec3(radius * std::cos(a), radius * std::sin(a), ring * height)).cast<float>());
+    }
+  const int top = int(m.vertices.size());
+  m.vertices.push_back((base + Vec3(0, 0, height)).cast<float>());
+  for (int k = 0; k < kPotSides; ++k) {
+    const int k1 = (k + 1) % kPotSides;
+    m.triangles.emplace_back(k, k1, kPotSides + k1);
+    m.triangles.emplace_back(k, kPotSides + k1, kPotSides + k);
+    m.triangles.emplace_back(kPotSides + k, kPotSides + k1, top);
+  }
+  return m;
+}
+
+Mesh GroundPlane(double size, const Eigen::Vector2d& centre) {
+  const float h = float(0.5 * size);
+  const float x = float(centre.x()), y = float(centre.y());
+  Mesh ground;
+  ground.vertices = {Vec3f(x - h, y - h, 0.0f), Vec3f(x + h, y - h, 0.0f), Vec3f(x + h, y + h, 0.0f),
+                     Vec3f(x - h, y + h, 0.0f)};
+  ground.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)};
+  ground.cls = ToId(SemanticClass::kGround);
+  ground.instance = 0;
+  return ground;
+}
+
+// The trellis of `trellis` along rows at the y offsets `rows`, over
+// [x_lo, x_hi]: wires, and posts one after every vines_per_post vines.
+void AddTrellis(const plants::Trellis& trellis, const std::vector<double>& rows, double x_lo, double x_hi,
+                Scene* scene) {
+  for (double row : rows) {
+    for (const plants::Wire& w : trellis.wires) {
+      Tube wire;
+      const float r = float(0.5 * w.diameter);
+      wire.points = {Eigen::Vector4f(float(x_lo), float(w.y + row), float(w.z), r),
+                     Eigen::Vector4f(float(x_hi), float(w.y + row), float(w.z), r)};
+      wire.cls = ToId(SemanticClass::kWire);
+      scene->tubes.push_back(std::move(wire));
+    }
+    for (double x : plants::PostPositions(trellis, x_lo, x_hi)) {
+      Tube post;
+      const float r = float(0.5 * trellis.post_diameter);
+      post.points = {Eigen::Vector4f(float(x), float(row), 0.0f, r),
+                     Eigen::Vector4f(float(x), float(row), float(trellis.post_height), r)};
+      post.cls = ToId(SemanticClass::kPost);
+      scene->tubes.push_back(std::move(post));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Vec3> NeighbourOffsets(const SceneParams& params, const plants::PlantModel& target) {
+  std::vector<Vec3> out;
+  if (!target.trellis) return out;
+  const int rows = params.neighbour_rows;
+  for (int r = -rows; r <= rows; ++r) {
+    const int n = r == 0 ? params.neighbours_in_row : params.neighbour_row_vines;
+    for (int k = -n; k <= n; ++k)
+      if (r != 0 || k != 0)
+        out.emplace_back(k * target.trellis->vine_spacing, r * target.trellis->row_spacing, 0.0);
+  }
+  return out;
+}
+
+Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant,
+                    const Neighbours& neighbours) {
+  Scene scene;
+  AddPlant(plant, true, &scene);
+  for (const auto& n : neighbours) AddPlant(n, false, &scene);
 
   const Eigen::Vector2d centre = FootprintCentre(plant);
-  if (params.cordon_wire) {
-    if (auto wire = CordonWire(params, plant, centre.x())) scene.tubes.push_back(*wire);
+  if (params.trellis && plant.trellis) {
+    const plants::Trellis& t = *plant.trellis;
+    // The row spans the target and its neighbours, one vine spacing beyond.
+    double x_lo = centre.x() - 0.5 * params.row_length, x_hi = centre.x() + 0.5 * params.row_length;
+    std::vector<double> rows{0.0};
+    for (const auto& n : neighbours) {
+      const Eigen::Vector2d c = FootprintCentre(n);
+      x_lo = std::min(x_lo, c.x() - t.vine_spacing);
+      x_hi = std::max(x_hi, c.x() + t.vine_spacing);
+      const double row = std::round(c.y() / std::max(t.row_spacing, 1e-9)) * t.row_spacing;
+      if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+    }
+    std::sort(rows.begin(), rows.end());
+    AddTrellis(t, rows, x_lo, x_hi, &scene);
+    if (t.pot_diameter > 0) {
+      // A pot under each vine, where its trunk stands.
+      auto pot = [&](const plants::PlantModel& p) {
+        if (p.organs.empty() || p.organs.front().skeleton.empty()) return;
+        const Vec3 foot = p.organs.front().skeleton.front().head<3>();
+        scene.meshes.push_back(
+            Cylinder(Vec3(foot.x(), foot.y(), 0.0), 0.5 * t.pot_diameter, t.pot_height, SemanticClass::kPot));
+      };
+      pot(plant);
+      for (const auto& n : neighbours) pot(n);
+    }
   }
   if (params.ground) scene.meshes.push_back(GroundPlane(params.ground_size, centre));
   return scene;

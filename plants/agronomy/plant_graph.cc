@@ -9,12 +9,16 @@
 namespace pb::agronomy {
 namespace {
 
-constexpr std::array<std::pair<CutType, std::string_view>, 5> kCutTypeNames{{
+constexpr std::array<std::pair<CutType, std::string_view>, 9> kCutTypeNames{{
     {CutType::kBaseBud, "base_bud"},
     {CutType::kSpur, "spur"},
     {CutType::kReplacement, "replacement"},
     {CutType::kRemoval, "removal"},
     {CutType::kPetiole, "petiole"},
+    {CutType::kFutureSpur, "future_spur"},
+    {CutType::kRemoveOneYear, "remove_one_year"},
+    {CutType::kRemoveTwoYear, "remove_two_year"},
+    {CutType::kRemoveDry, "remove_dry"},
 }};
 
 std::string CutTypeList() {

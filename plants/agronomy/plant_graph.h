@@ -26,6 +26,14 @@ struct GraphOrgan {
   double diameter = 0.0;  // thickness the rules compare with the threshold (m)
   Vec3 position = Vec3::Zero();  // nodes: centre of the node
   std::vector<int> children;     // child organ ids, ordered by attach_s
+  // What the gentle-pruning rules read besides geometry. The true graph sets
+  // them; an estimated graph keeps the defaults (unknown age, healthy wood,
+  // no basal buds told apart, no bud directions).
+  int wood_age = 0;       // years: 1 one-year-old cane, 2 two-year-old wood, ...; 0 unknown
+  bool dry = false;       // dead wood
+  bool broken = false;    // a cane snapped along its length
+  bool basal = false;     // nodes: a basal bud, below the count nodes (not counted)
+  Vec3 bud_direction = Vec3::Zero();  // nodes: unit direction of the bud, zero if unknown
 };
 
 struct GraphRegion {
@@ -52,6 +60,11 @@ enum class CutType {
   kReplacement,  // basal cane shortened to N nodes, replacing the old spur and arm
   kRemoval,      // the old spur/arm removed above the kept cane
   kPetiole,      // pepper leaf removal
+  // Gentle pruning (Vid2Cuts table 1):
+  kFutureSpur,     // one-year cane shortened after its 2nd suitable node
+  kRemoveOneYear,  // other one-year cane removed just above its basal bud
+  kRemoveTwoYear,  // two-year-old wood removed, stub between min and max distance
+  kRemoveDry,      // dry wood removed flush, without distance
 };
 
 std::string_view CutTypeName(CutType t);

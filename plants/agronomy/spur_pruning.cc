@@ -78,12 +78,13 @@ class RegionPruner {
   std::vector<Cut> TakeCuts() { return std::move(cuts_); }
 
  private:
-  // Shortens `cane` to its first `keep` nodes: the cut lies between node
-  // `keep` and node `keep + 1`. A cane with no node above the kept ones
-  // already is that short, so it gets no cut.
+  // Shortens `cane` to its first `keep` count nodes: the cut lies between
+  // node `keep` and node `keep + 1`. Basal buds are not count nodes. A cane
+  // with no node above the kept ones already is that short, so it gets no cut.
   void KeepNodes(const GraphOrgan& cane, int keep, CutType type, std::string rule) {
     if (cane.axis.empty() || keep < 1) return;
-    const std::vector<int> nodes = graph_.ChildrenOfClass(cane.id, SemanticClass::kNode);
+    std::vector<int> nodes = graph_.ChildrenOfClass(cane.id, SemanticClass::kNode);
+    std::erase_if(nodes, [&](int id) { return graph_.organ(id).basal; });
     if (nodes.size() <= size_t(keep)) return;
     const double a = graph_.organ(nodes[size_t(keep) - 1]).attach_s;
     const double b = graph_.organ(nodes[size_t(keep)]).attach_s;

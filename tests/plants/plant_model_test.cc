@@ -49,7 +49,7 @@ TEST(PlantModel, JsonFollowsTheDesignLayout) {
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{"schema", "species", "seed", "params", "organs",
-                                            "pruning_regions", "cuts"}));
+                                            "pruning_regions", "cuts", "trellis"}));
   EXPECT_EQ(j["schema"], "prunebench.plant/1");
   EXPECT_EQ(j["species"], "grapevine");
   EXPECT_EQ(j["seed"], 7);
@@ -192,6 +192,77 @@ TEST(PlantModel, PlyAndObjAreDeterministicAndWellFormed) {
   size_t expected = 0;
   for (const auto& o : Vine().organs) expected += o.skeleton.empty() ? 2 + 5 * 8 : 8 * o.skeleton.size() + 2;
   EXPECT_EQ(vertices, expected);
+}
+
+// Wood ages, dry/broken/wound flags, basal buds and bud orientations, and the
+// trellis: written only when set, read back strictly.
+TEST(PlantModel, AttributesAndTrellisRoundTripAndAreChecked) {
+  GrapevineParams p;
+  p.ApplyPreset("field_cane_pruned");
+  const PlantModel vine = GrowGrapevine(p, {}, 11);
+  const Json j = PlantToJson(vine);
+  bool basal = false, wound = false, age = false;
+  for (const auto& o : j["organs"]) {
+    basal |= o.contains("basal");
+    wound |= o.contains("wound");
+    age |= o.contains("wood_age");
+    if (o["class"] == "node") { EXPECT_TRUE(o.contains("bud")) << o.dump(); }
+    if (o.contains("basal")) { EXPECT_EQ(o["rank"], 0); }
+  }
+  EXPECT_TRUE(basal && wound && age);
+  ASSERT_TRUE(j.contains("trellis"));
+  EXPECT_EQ(j["trellis"]["wires"].size(), 1 + 2 * p.catch_wire_heights.size());
+  const PlantModel back = PlantFromJson(j, "mem");
+  ASSERT_TRUE(back.trellis.has_value());
+  EXPECT_EQ(DumpJson(PlantToJson(back)), DumpJson(j));
+
+  const std::string where = "plant.json";
+  auto read = [&](const Json& doc) { return ErrorOf([&] { PlantFromJson(doc, where); }); };
+  size_t node = 0;
+  while (j["organs"][node]["class"] != "node") ++node;
+  Json bad = j;
+  bad["organs"][node]["bud"] = "north";
+  EXPECT_NE(read(bad).find("field 'bud' = 'north': expected up, down or side"), std::string::npos) << read(bad);
+  bad = j;
+  bad["organs"][0]["wood_age"] = -1;
+  EXPECT_NE(read(bad).find("organ 0: field 'wood_age' must not be negative"), std::string::npos);
+  bad = j;
+  bad["trellis"]["wires"][0].erase("z");
+  EXPECT_EQ(read(bad), where + ": trellis wire 0: missing field 'z'");
+  bad = j;
+  bad["trellis"]["vines_per_post"] = 0;
+  EXPECT_NE(read(bad).find("vines_per_post"), std::string::npos);
+  // Without a trellis (older files, hand-made plants) there is none.
+  bad = j;
+  bad.erase("trellis");
+  EXPECT_FALSE(PlantFromJson(bad, where).trellis.has_value());
+}
+
+TEST(PlantModel, TranslatedMovesEverythingButNotTheRowDirection) {
+  const PlantModel& vine = Vine();
+  const Vec3 d(1.5, -2.2, 0.1);
+  const PlantModel moved = Translated(vine, d);
+  for (size_t i = 0; i < vine.organs.size(); ++i) {
+    const Organ &a = vine.organs[i], &b = moved.organs[i];
+    for (size_t k = 0; k < a.skeleton.size(); ++k)
+      EXPECT_LT((b.skeleton[k].head<3>() - a.skeleton[k].head<3>() - d).norm(), 1e-12);
+    if (a.skeleton.empty()) { EXPECT_LT((b.position - a.position - d).norm(), 1e-12); }
+  }
+  for (size_t i = 0; i < vine.cuts.size(); ++i)
+    EXPECT_LT((moved.cuts[i].position - vine.cuts[i].position - d).norm(), 1e-12);
+  ASSERT_TRUE(moved.trellis.has_value());
+  EXPECT_DOUBLE_EQ(moved.trellis->wires[0].y, vine.trellis->wires[0].y + d.y());
+  EXPECT_DOUBLE_EQ(moved.trellis->wires[0].z, vine.trellis->wires[0].z + d.z());
+}
+
+TEST(PlantModel, PostsStandBetweenVinesEveryFewVines) {
+  Trellis t;
+  t.vine_spacing = 1.5;
+  t.vines_per_post = 3;
+  EXPECT_EQ(PostPositions(t, -5, 5), (std::vector<double>{-3.75, 0.75}));
+  t.vines_per_post = 1;
+  EXPECT_EQ(PostPositions(t, -1, 1), (std::vector<double>{-0.75, 0.75}));
+  EXPECT_TRUE(PostPositions(t, 1, -1).empty());
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "core/classes.h"
+#include "plants/grapevine.h"
 #include "sim_test_util.h"
 
 namespace pb::sim {
@@ -17,19 +20,19 @@ using V4 = Eigen::Vector4d;
 plants::PlantModel SmallVine() {
   plants::PlantModel plant;
   plant.species = "grapevine";
-  plant.organs.push_back(TubeOrgan(0, SemanticClass::kTrunk, -1,
-                                   {V4(0, 0, 0, 0.025), V4(0, 0, 0.75, 0.022)}));
-  plant.organs.push_back(TubeOrgan(1, SemanticClass::kCordon, 0,
-                                   {V4(0, 0, 0.75, 0.019), V4(0.05, 0, 0.93, 0.019),
-                                    V4(0.45, 0, 0.95, 0.015)}));
-  plant.organs.push_back(TubeOrgan(2, SemanticClass::kCordon, 0,
-                                   {V4(0, 0, 0.75, 0.019), V4(-0.05, 0, 0.93, 0.019),
-                                    V4(-0.45, 0, 0.95, 0.015)}));
-  plant.organs.push_back(TubeOrgan(3, SemanticClass::kSpur, 1,
-                                   {V4(0.2, 0, 0.94, 0.006), V4(0.2, 0.01, 0.99, 0.0055)}));
-  plant.organs.push_back(TubeOrgan(4, SemanticClass::kCane, 3,
-                                   {V4(0.2, 0.01, 0.99, 0.004), V4(0.21, 0.015, 1.1, 0.0035),
-                                    V4(0.22, 0.02, 1.3, 0.003)}));
+  plant.organs.push_back(
+      TubeOrgan(0, SemanticClass::kTrunk, -1, {V4(0, 0, 0, 0.025), V4(0, 0, 0.75, 0.022)}));
+  plant.organs.push_back(
+      TubeOrgan(1, SemanticClass::kCordon, 0,
+                {V4(0, 0, 0.75, 0.019), V4(0.05, 0, 0.93, 0.019), V4(0.45, 0, 0.95, 0.015)}));
+  plant.organs.push_back(
+      TubeOrgan(2, SemanticClass::kCordon, 0,
+                {V4(0, 0, 0.75, 0.019), V4(-0.05, 0, 0.93, 0.019), V4(-0.45, 0, 0.95, 0.015)}));
+  plant.organs.push_back(
+      TubeOrgan(3, SemanticClass::kSpur, 1, {V4(0.2, 0, 0.94, 0.006), V4(0.2, 0.01, 0.99, 0.0055)}));
+  plant.organs.push_back(
+      TubeOrgan(4, SemanticClass::kCane, 3,
+                {V4(0.2, 0.01, 0.99, 0.004), V4(0.21, 0.015, 1.1, 0.0035), V4(0.22, 0.02, 1.3, 0.003)}));
   plant.organs.push_back(NodeOrgan(5, 4, Vec3(0.205, 0.012, 1.05), 0.0052, Vec3(0, 2, 0)));
   plant.organs.push_back(NodeOrgan(6, 4, Vec3(0.215, 0.017, 1.2), 0.0045, Vec3::Zero()));
   plants::Organ leaf;  // no geometry the scene can represent yet
@@ -49,7 +52,6 @@ const Tube* FindTube(const Scene& s, SemanticClass cls) {
 TEST(AssembleScene, OrgansBecomeTubesAndSpheresTaggedWithOrganIds) {
   const plants::PlantModel plant = SmallVine();
   SceneParams params;
-  params.cordon_wire = false;
   params.ground = false;
   const Scene scene = AssembleScene(params, plant);
 
@@ -84,35 +86,159 @@ TEST(AssembleScene, OrgansBecomeTubesAndSpheresTaggedWithOrganIds) {
   EXPECT_EQ(scene.spheres[2].instance, 7);
 }
 
-TEST(AssembleScene, CordonWireRunsAlongXUnderTheHorizontalArms) {
-  const plants::PlantModel plant = SmallVine();
-  SceneParams params;
-  params.ground = false;
-  const Scene scene = AssembleScene(params, plant);
-  const Tube* wire = FindTube(scene, SemanticClass::kWire);
-  ASSERT_NE(wire, nullptr);
-  EXPECT_EQ(wire->instance, 0);
-  ASSERT_EQ(wire->points.size(), 2u);
-  const float r = float(0.5 * params.wire_diameter);
-  const Eigen::Vector4f a = wire->points[0], b = wire->points[1];
-  EXPECT_FLOAT_EQ(a.w(), r);
-  EXPECT_FLOAT_EQ(b.w(), r);
-  EXPECT_NEAR(b.x() - a.x(), params.wire_length, 1e-5);
-  EXPECT_NEAR(0.5f * (a.x() + b.x()), 0.0f, 1e-5);  // centred on the vine
-  EXPECT_FLOAT_EQ(a.y(), 0.0f);
-  EXPECT_FLOAT_EQ(b.y(), 0.0f);
-  EXPECT_FLOAT_EQ(a.z(), b.z());
-  // Touches the underside of the horizontal stretch (lowest: 0.93 - 0.019),
-  // not the trunk head the arms rise from.
-  EXPECT_NEAR(a.z(), 0.93 - 0.019 - r, 1e-5);
+std::vector<const Tube*> TubesOf(const Scene& s, SemanticClass cls) {
+  std::vector<const Tube*> out;
+  for (const Tube& t : s.tubes)
+    if (t.cls == ToId(cls)) out.push_back(&t);
+  return out;
 }
 
-TEST(AssembleScene, NoWireWithoutCordonAndGroundAtZeroWhenAsked) {
+// The grown vine's trellis: its wires along the whole row, posts between
+// vines, no instance ids.
+TEST(AssembleScene, TrellisWiresRunAlongTheRowWithPostsBetweenVines) {
+  const plants::PlantModel vine = plants::GrowGrapevine({}, {}, 3);
+  ASSERT_TRUE(vine.trellis.has_value());
+  const plants::Trellis& t = *vine.trellis;
+  SceneParams params;
+  params.ground = false;
+  const Scene scene = AssembleScene(params, vine);
+  const auto wires = TubesOf(scene, SemanticClass::kWire);
+  ASSERT_EQ(wires.size(), t.wires.size());
+  for (size_t k = 0; k < wires.size(); ++k) {
+    const Tube& w = *wires[k];
+    EXPECT_EQ(w.instance, 0);
+    ASSERT_EQ(w.points.size(), 2u);
+    EXPECT_NEAR(w.points[1].x() - w.points[0].x(), params.row_length, 1e-4);
+    for (const auto& p : w.points) {
+      EXPECT_NEAR(p.y(), t.wires[k].y, 1e-6);
+      EXPECT_NEAR(p.z(), t.wires[k].z, 1e-6);
+      EXPECT_NEAR(p.w(), 0.5 * t.wires[k].diameter, 1e-7);
+    }
+  }
+  // The cordon wire lies under the cordon arms, touching them.
+  double lowest_gap = 1.0;
+  for (const auto& o : vine.organs)
+    if (o.cls == SemanticClass::kCordon)
+      for (const auto& q : o.skeleton)
+        lowest_gap = std::min(lowest_gap, std::hypot(q.y() - t.wires[0].y, q.z() - t.wires[0].z) - q[3] -
+                                              0.5 * t.wires[0].diameter);
+  EXPECT_GE(lowest_gap, -1e-6);
+  EXPECT_LT(lowest_gap, 0.002);
+  const auto posts = TubesOf(scene, SemanticClass::kPost);
+  const auto xs = plants::PostPositions(t, -0.5 * params.row_length, 0.5 * params.row_length);
+  ASSERT_EQ(posts.size(), xs.size());
+  ASSERT_FALSE(posts.empty());
+  for (size_t k = 0; k < posts.size(); ++k) {
+    EXPECT_EQ(posts[k]->instance, 0);
+    EXPECT_NEAR(posts[k]->points[0].x(), xs[k], 1e-5);
+    EXPECT_FLOAT_EQ(posts[k]->points[0].z(), 0.0f);
+    EXPECT_NEAR(posts[k]->points[1].z(), t.post_height, 1e-5);
+  }
+  // A post half a vine spacing from the vine, then one every vines_per_post
+  // vines; none touches the vine's wood.
+  const auto along = plants::PostPositions(t, -10, 10);
+  ASSERT_GE(along.size(), 2u);
+  EXPECT_NE(std::find_if(along.begin(), along.end(),
+                         [&](double x) { return std::abs(x - 0.5 * t.vine_spacing) < 1e-9; }),
+            along.end());
+  EXPECT_NEAR(along[1] - along[0], t.vine_spacing * t.vines_per_post, 1e-9);
+  for (const auto& o : vine.organs)
+    for (const auto& q : o.skeleton)
+      for (double x : xs) EXPECT_GT(std::abs(q.x() - x), 0.5 * t.post_diameter + q[3]);
+}
+
+TEST(AssembleScene, PottedVinesStandInAPot) {
+  plants::GrapevineParams p;
+  p.ApplyPreset("vinum_potted");
+  const plants::PlantModel vine = plants::GrowGrapevine(p, {}, 1);
+  SceneParams params;
+  params.ground = false;
+  const Scene scene = AssembleScene(params, vine);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const Mesh& pot = scene.meshes[0];
+  EXPECT_EQ(pot.cls, ToId(SemanticClass::kPot));
+  float top = 0, reach = 0;
+  const Vec3 foot = vine.organs[0].skeleton.front().head<3>();
+  for (const Vec3f& v : pot.vertices) {
+    top = std::max(top, v.z());
+    reach = std::max(reach, float(std::hypot(v.x() - foot.x(), v.y() - foot.y())));
+  }
+  EXPECT_NEAR(top, p.pot_height, 1e-6);
+  EXPECT_NEAR(reach, 0.5 * p.pot_diameter, 1e-6);
+  EXPECT_LT(foot.z(), p.pot_height);  // the trunk grows out of the soil inside
+}
+
+// Neighbours at the vine and row spacing: other vines beside and behind the
+// target, real classes but no instance ids; the wires run over them all.
+TEST(AssembleScene, NeighboursStandAtTheRowSpacingWithoutInstanceIds) {
+  const plants::PlantModel vine = plants::GrowGrapevine({}, {}, 3);
+  const plants::Trellis& t = *vine.trellis;
+  SceneParams params;
+  params.ground = false;
+  params.neighbours_in_row = 1;
+  params.neighbour_rows = 1;
+  params.neighbour_row_vines = 1;
+  const std::vector<Vec3> offsets = NeighbourOffsets(params, vine);
+  ASSERT_EQ(offsets.size(), 8u);
+  std::set<std::pair<int, int>> cells;
+  for (const Vec3& o : offsets) {
+    const int k = int(std::lround(o.x() / t.vine_spacing)), r = int(std::lround(o.y() / t.row_spacing));
+    EXPECT_NEAR(o.x(), k * t.vine_spacing, 1e-12);
+    EXPECT_NEAR(o.y(), r * t.row_spacing, 1e-12);
+    EXPECT_FALSE(k == 0 && r == 0);
+    cells.insert({k, r});
+  }
+  EXPECT_EQ(cells.size(), 8u);
+  Neighbours neighbours;
+  for (size_t k = 0; k < offsets.size(); ++k)
+    neighbours.push_back(plants::Translated(plants::GrowGrapevine({}, {}, 100 + k), offsets[k]));
+  const Scene alone = AssembleScene(params, vine);
+  const Scene scene = AssembleScene(params, vine, neighbours);
+  size_t tubes = 0;
+  for (const auto& n : neighbours)
+    for (const auto& o : n.organs) tubes += !o.skeleton.empty();
+  std::set<uint16_t> target_ids;
+  int zero = 0;
+  for (const Tube& tube : scene.tubes) {
+    if (tube.cls == ToId(SemanticClass::kWire) || tube.cls == ToId(SemanticClass::kPost)) continue;
+    if (tube.instance == 0) {
+      ++zero;
+    } else {
+      EXPECT_TRUE(target_ids.insert(tube.instance).second);
+    }
+  }
+  EXPECT_EQ(size_t(zero), tubes);
+  // Three rows of wires, each over the neighbours and a vine spacing beyond.
+  const auto wires = TubesOf(scene, SemanticClass::kWire);
+  EXPECT_EQ(wires.size(), 3 * t.wires.size());
+  for (const Tube* w : wires) EXPECT_GE(w->points[1].x() - w->points[0].x(), 4 * t.vine_spacing - 0.3);
+  EXPECT_GT(scene.spheres.size(), alone.spheres.size());
+  // Rows only (the default): nobody beside the target.
+  SceneParams rows_only;
+  for (const Vec3& o : NeighbourOffsets(rows_only, vine)) EXPECT_NE(o.y(), 0.0);
+  EXPECT_EQ(NeighbourOffsets(rows_only, vine).size(), 6u);
+  EXPECT_TRUE(NeighbourOffsets(rows_only, SmallVine()).empty()) << "no trellis, no row";
+}
+
+TEST(AssembleScene, BasalBudsAreLabelledAsTheirCane) {
   plants::PlantModel plant = SmallVine();
-  plant.organs.erase(plant.organs.begin() + 1, plant.organs.begin() + 3);  // drop the cordon
+  plants::Organ basal = NodeOrgan(8, 4, Vec3(0.2, 0.01, 1.0), 0.002, Vec3(1, 0, 0));
+  basal.basal = true;
+  plant.organs.push_back(basal);
+  SceneParams params;
+  const Scene scene = AssembleScene(params, plant);
+  const Sphere& bud = scene.spheres.back();
+  EXPECT_EQ(bud.cls, ToId(SemanticClass::kCane));
+  EXPECT_EQ(bud.instance, 5);  // the cane's
+  EXPECT_NEAR(bud.center.x(), 0.2 + plants::kBasalBudOffsetScale * 0.002, 1e-6);
+}
+
+TEST(AssembleScene, NoTrellisWithoutOneAndGroundAtZeroWhenAsked) {
+  const plants::PlantModel plant = SmallVine();  // a hand-made vine without a trellis
   SceneParams params;
   const Scene scene = AssembleScene(params, plant);
   EXPECT_EQ(FindTube(scene, SemanticClass::kWire), nullptr);
+  EXPECT_EQ(FindTube(scene, SemanticClass::kPost), nullptr);
 
   ASSERT_EQ(scene.meshes.size(), 1u);
   const Mesh& ground = scene.meshes[0];
