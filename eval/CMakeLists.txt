@@ -3,6 +3,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(prunebench_eval
   compare.cc experiment.cc figures.cc matching.cc metrics.cc report.cc)
 add_library(prunebench::eval ALIAS prunebench_eval)
+# The render and pipeline commands and the trajectory preview (issue 5).
+target_sources(prunebench_eval PRIVATE render_command.cc pipeline_command.cc trajectory_preview.cc)
 target_link_libraries(prunebench_eval
   PUBLIC prunebench::core prunebench::plants prunebench::sim prunebench::pipeline
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

@@ -25,16 +25,26 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
 
   auto t0 = Clock::now();
   const plants::PlantModel plant =
-      plants::GrowGrapevine(config.plant.grapevine, config.rules, ep.plant_seed);
+      plants::GrowGrapevine(config.plant.grapevine, config.rules, ep.plant_seed, config.plant.cane_rules);
+  // Neighbours: the same kind of vine, each from its own seed of this episode.
+  sim::Neighbours neighbours;
+  const std::vector<Vec3> offsets = sim::NeighbourOffsets(config.scene, plant);
+  for (size_t k = 0; k < offsets.size(); ++k)
+    neighbours.push_back(plants::Translated(
+        plants::GrowGrapevine(config.plant.grapevine, config.rules,
+                              DeriveSeed(config.seed, uint64_t(index), "neighbour_" + std::to_string(k)),
+                              config.plant.cane_rules),
+        offsets[k]));
   ep.timing_s["grow"] = Seconds(t0);
   ep.regions = int(plant.regions.size());
 
   t0 = Clock::now();
-  const sim::Scene scene = sim::AssembleScene(config.scene, plant);
+  const sim::Scene scene = sim::AssembleScene(config.scene, plant, neighbours);
   const sim::EmbreeRenderer renderer(scene);
   std::vector<Vec3> targets;
   for (const auto& region : plant.regions) targets.push_back(region.anchor);
-  const auto trajectory = sim::MakeTrajectory(config.trajectory, targets);
+  const auto trajectory = sim::MakeTrajectory(config.trajectory, targets,
+                                              Rng::Stream(config.seed, uint64_t(index), "trajectory"));
   Rng sensor_rng = Rng::Stream(config.seed, uint64_t(index), "sensors");
   const sim::Dataset dataset = sim::RenderDataset(renderer, config.sensors, trajectory, sensor_rng);
   ep.timing_s["render"] = Seconds(t0);

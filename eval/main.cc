@@ -17,9 +17,12 @@
 #include "eval/compare.h"
 #include "eval/experiment.h"
 #include "eval/metrics.h"
+#include "eval/pipeline_command.h"
+#include "eval/render_command.h"
 #include "eval/report.h"
 #include "plants/grapevine.h"
 #include "plants/plant_model.h"
+#include "plants/preview.h"
 
 namespace fs = std::filesystem;
 
@@ -119,16 +122,20 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   return 0;
 }
 
-// `grow grapevine` parameters: the generator's keys at the top level, the
-// rules for its ground-truth cuts under `rules.`.
+// `grow grapevine` parameters: the generator's keys at the top level
+// (`preset=NAME` first sets many of them), the rules for its ground-truth
+// cuts under `rules.` (spur_cordon) and `cane_rules.` (cane_pruned).
 struct GrowConfig {
   plants::GrapevineParams vine;
   agronomy::SpurPruningParams rules;
+  agronomy::CanePruningParams cane_rules;
   template <class A>
   void Visit(A& a) {
     vine.Visit(a);
-    a("rules", rules, "pruning rules for the ground-truth cuts");
+    a("rules", rules, "spur-pruning rules for the ground-truth cuts (spur_cordon)");
+    a("cane_rules", cane_rules, "gentle-pruning rules for the ground-truth cuts (cane_pruned)");
   }
+  void ApplyPreset(const std::string& name) { vine.ApplyPreset(name); }
   void Validate() const { vine.Validate(); }
 };
 
@@ -143,7 +150,7 @@ int Grow(const std::string& species, uint64_t seed, const std::vector<std::strin
   SplitArgs(args, &file, &overrides, "a parameter file");
   const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
   RequireFreshDir(out);
-  const plants::PlantModel plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed);
+  const plants::PlantModel plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed, cfg.cane_rules);
   const fs::path staging = out + ".partial";
   std::error_code ec;
   fs::remove_all(staging, ec);
@@ -152,6 +159,7 @@ int Grow(const std::string& species, uint64_t seed, const std::vector<std::strin
     WriteFileAtomic(staging / "plant.json", DumpJson(plants::PlantToJson(plant)));
     plants::WritePlantPly(staging / "plant.ply", plant);
     plants::WritePlantObj(staging / "plant.obj", plant);
+    plants::WritePreviewPng(staging / "preview.png", plant);
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;
@@ -214,16 +222,29 @@ int Main(int argc, char** argv) {
   uint64_t seed = 1;
   std::vector<std::string> grow_args;
   std::string grow_out;
-  auto* grow = app.add_subcommand("grow", "grow one plant and write plant.json, plant.ply, plant.obj");
+  auto* grow =
+      app.add_subcommand("grow", "grow one plant and write plant.json, plant.ply, plant.obj, preview.png");
   grow->add_option("species", species, "grapevine | pepper")->required();
-  grow->add_option("args", grow_args, "[PARAMS.yaml] [key=value ...] (generator parameters)");
+  grow->add_option("args", grow_args, "[PARAMS.yaml] [preset=NAME] [key=value ...] (generator parameters)");
   grow->add_option("--seed", seed, "generator seed");
   grow->add_option("--out", grow_out, "output folder")->required();
 
-  auto* render = app.add_subcommand("render", "render a scene to a dataset (arrives with issue 5)");
-  render->allow_extras();
-  auto* pipe = app.add_subcommand("pipeline", "run the pipeline on a dataset (arrives with issue 5)");
-  pipe->allow_extras();
+  std::vector<std::string> render_args;
+  std::string render_trajectory, render_camera, render_out;
+  bool render_preview = false;
+  auto* render = app.add_subcommand("render", "render a scene along a trajectory into a dataset folder");
+  render->add_option("args", render_args, "SCENE.yaml [key=value ...]");
+  render->add_option("--trajectory", render_trajectory, "trajectory type, or a TUM pose list FILE.txt");
+  render->add_option("--camera", render_camera, "camera preset");
+  render->add_option("--out", render_out, "output dataset folder")->required();
+  render->add_flag("--preview", render_preview, "also write DIR/trajectory_preview.png");
+
+  std::string pipe_dataset, pipe_out;
+  std::vector<std::string> pipe_args;
+  auto* pipe = app.add_subcommand("pipeline", "run the pipeline on a dataset folder");
+  pipe->add_option("dataset", pipe_dataset, "DATASET_DIR")->required();
+  pipe->add_option("args", pipe_args, "[key=value ...] (pipeline and rules keys)");
+  pipe->add_option("--out", pipe_out, "output folder")->required();
 
   std::string truth_path, pred_path, eval_out;
   auto* ev = app.add_subcommand("eval", "score proposed cuts against a plant's ground truth");
@@ -252,10 +273,8 @@ int Main(int argc, char** argv) {
 
   if (*run) return Run(run_args, run_out);
   if (*grow) return Grow(species, seed, grow_args, grow_out);
-  if (*render || *pipe)
-    throw InputError(std::string(*render ? "render" : "pipeline") +
-                     ": not available yet; the on-disk dataset arrives with the sensor issue (#5). "
-                     "`prunebench run` renders and runs the pipeline in memory.");
+  if (*render) return RunRenderCommand(render_args, render_trajectory, render_camera, render_out, render_preview);
+  if (*pipe) return RunPipelineCommand(pipe_dataset, pipe_args, pipe_out);
   if (*ev) return Eval(truth_path, pred_path, eval_out);
   if (*cmp) return Compare(base_path, cur_path, tol_path);
   return kExitInput;

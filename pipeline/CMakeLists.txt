@@ -8,3 +8,5 @@ add_library(prunebench_pipeline
   skeleton.cc voxel_fusion.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
+# Datasets on disk: reads only what a robot records (dataset_reader.h).
+target_sources(prunebench_pipeline PRIVATE dataset_reader.cc)

@@ -154,4 +154,21 @@ TEST_F(Cli, GrowIsDeterministicAndValidates) {
 
 namespace {
 
+TEST_F(Cli, GrowPresetsWritePreviewAndBadPresetsExit2) {
+  const Result ok = RunCli("grow grapevine --seed 2 preset=field_cane_pruned --out " + Out("p"));
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(Out("p") + "/preview.png"));
+  const pb::Json params = pb::ReadJsonFile(Out("p") + "/plant.json")["params"]["grapevine"];
+  EXPECT_EQ(params["preset"], "field_cane_pruned");
+  EXPECT_EQ(params["training"], "cane_pruned");
+  const Result bad = RunCli("grow grapevine --seed 2 preset=huge --out " + Out("q"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("preset = 'huge': unknown preset"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Out("q")));
+  // A preset's field overridden out of its bounds names the key.
+  const Result tight = RunCli("grow grapevine --seed 2 preset=vinum_potted cordon_arm_length=0.5 --out " + Out("r"));
+  EXPECT_EQ(tight.code, 2);
+  EXPECT_NE(tight.output.find("cordon_arm_length"), std::string::npos) << tight.output;
+}
+
 }  // namespace

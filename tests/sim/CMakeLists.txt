@@ -7,3 +7,9 @@ pb_add_test(sim_parity_test
 pb_add_test(sim_noise_test
   SOURCES camera_presets_test.cc depth_noise_test.cc segmentation_noise_test.cc pose_noise_test.cc
   LIBS prunebench::sim prunebench::plants)
+# Datasets on disk, read back by OpenCV directly (a second, independent path).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+pb_add_test(dataset_io_test
+  SOURCES dataset_io_test.cc
+  LIBS prunebench::sim prunebench::plants prunebench::pipeline opencv_core opencv_imgcodecs)
+target_include_directories(dataset_io_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,102 @@
+#include "eval/pipeline_command.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/semantic_cloud.h"
+#include "core/staged_dir.h"
+#include "pipeline/dataset_reader.h"
+
+namespace pb::eval {
+namespace {
+
+// The estimated graph in plant.json's organ vocabulary, so the same tools
+// read both; instances are listed with their sizes for debugging clustering.
+Json OrgansJson(const pipeline::PipelineResult& result) {
+  Json j = Json::object();
+  j["schema"] = "prunebench.organs/1";
+  Json organs = Json::array();
+  for (const auto& o : result.graph.organs) {
+    Json e = Json::object();
+    e["id"] = o.id;
+    e["class"] = std::string(ClassName(o.cls));
+    e["parent"] = o.parent;
+    e["attach_s"] = o.attach_s;
+    if (o.axis.points().empty()) {
+      e["position"] = agronomy::Vec3ToJson(o.position);
+    } else {
+      Json skeleton = Json::array();
+      const auto& points = o.axis.points();
+      for (size_t i = 0; i < points.size(); ++i)
+        skeleton.push_back({points[i].x(), points[i].y(), points[i].z(),
+                            i < o.radius.size() ? o.radius[i] : 0.0});
+      e["skeleton"] = skeleton;
+      e["diameter"] = o.diameter;
+    }
+    organs.push_back(e);
+  }
+  j["organs"] = organs;
+  Json regions = Json::array();
+  for (const auto& r : result.graph.regions)
+    regions.push_back({{"id", r.id},
+                       {"base_organ", r.base_organ},
+                       {"canes", r.canes},
+                       {"anchor", agronomy::Vec3ToJson(r.anchor)}});
+  j["pruning_regions"] = regions;
+  Json instances = Json::array();
+  for (const auto& in : result.instances)
+    instances.push_back({{"id", in.id},
+                         {"class", std::string(ClassName(in.cls))},
+                         {"points", in.points.size()},
+                         {"node_points", in.node_points.size()},
+                         {"cane_id", in.cane_id}});
+  j["instances"] = instances;
+  return j;
+}
+
+}  // namespace
+
+int RunPipelineCommand(const std::string& dataset, const std::vector<std::string>& overrides,
+                       const std::string& out) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  if (out.empty()) throw InputError("pipeline: --out DIR is required");
+  if (dataset.empty()) throw InputError("pipeline: a dataset folder is required");
+  for (const auto& o : overrides)
+    if (o.find('=') == std::string::npos)
+      throw InputError("pipeline: unexpected argument '" + o + "' (the dataset is '" + dataset +
+                       "'; overrides take the form key=value)");
+  const PipelineCommandConfig config = LoadConfig<PipelineCommandConfig>("", overrides);
+
+  StagedDir staged(out);
+  const SensorStream stream = pipeline::ReadSensorStream(dataset);
+  const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t1 = Clock::now();
+  const pipeline::PipelineResult result = pipeline::RunPipeline(stream, config.pipeline, config.rules);
+  const double pipeline_s = std::chrono::duration<double>(Clock::now() - t1).count();
+
+  Json cuts = Json::object();
+  cuts["schema"] = "prunebench.cuts/1";
+  cuts["cuts"] = agronomy::CutsToJson(result.cuts);
+  WriteFileAtomic(staged.path() / "cuts.json", DumpJson(cuts));
+  WriteSemanticPly(staged.path() / "cloud.ply", result.cloud);
+  WriteFileAtomic(staged.path() / "organs.json", DumpJson(OrgansJson(result)));
+  Json timings = Json::object();
+  timings["schema"] = "prunebench.timings/1";
+  timings["frames"] = stream.frames.size();
+  timings["read_s"] = read_s;
+  timings["pipeline_s"] = pipeline_s;
+  timings["stages_s"] = Json::object();
+  for (const auto& [stage, s] : result.timings_s) timings["stages_s"][stage] = s;
+  WriteFileAtomic(staged.path() / "timings.json", DumpJson(timings));
+  WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
+  staged.Publish();
+  std::printf("%zu frames -> %zu points, %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
+              stream.frames.size(), result.cloud.size(), result.instances.size(), result.cuts.size(),
+              out.c_str(), read_s, pipeline_s);
+  return 0;
+}
+
+}  // namespace pb::eval
