@@ -1,6 +1,4 @@
 // Black-box tests of the prunebench program: exit codes, messages, outputs.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,29 +6,17 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/eval/run_prunebench.h"
+
 #include "core/file_io.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = pb::cli_testing::CliResult;
 
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(PB_BINARY_DIR) + "/prunebench " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result RunCli(const std::string& args) { return pb::cli_testing::RunPrunebench(args); }
 
 class Cli : public ::testing::Test {
  protected:

@@ -4,14 +4,14 @@
 // corrupt PNG, a pose file with non-monotonic timestamps or a bad
 // quaternion, a camera.json missing a field -- each exits 2 naming the file
 // and the problem, and leaves no output folder behind.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "tests/eval/run_prunebench.h"
 
 #include "core/file_io.h"
 #include "core/tum.h"
@@ -20,23 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = pb::cli_testing::CliResult;
 
-Result Prunebench(const std::string& args) {
-  const std::string cmd = std::string(PB_BINARY_DIR) + "/prunebench " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result Prunebench(const std::string& args) { return pb::cli_testing::RunPrunebench(args); }
 
 const std::string kScene = std::string(PB_SOURCE_DIR) + "/scenes/vine_row.yaml";
 // One region's 15-pose scan at a small resolution keeps each render short.
