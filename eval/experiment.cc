@@ -14,7 +14,29 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+plants::PlantModel GrowPlant(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
+                             uint64_t seed) {
+  if (spec.species != "grapevine")
+    throw InputError("plant.species = '" + spec.species +
+                     "': only grapevine can be grown yet (the sweet pepper generator arrives with "
+                     "issue 4)");
+  return plants::GrowGrapevine(spec.grapevine, rules, seed, spec.cane_rules);
+}
+
 }  // namespace
+
+ScenePlants GrowScenePlants(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
+                            const sim::SceneParams& scene, uint64_t root_seed, int episode) {
+  ScenePlants out;
+  out.target = GrowPlant(spec, rules, DeriveSeed(root_seed, uint64_t(episode), "plant"));
+  const std::vector<Vec3> offsets = sim::NeighbourOffsets(scene, out.target);
+  for (size_t k = 0; k < offsets.size(); ++k)
+    out.neighbours.push_back(plants::Translated(
+        GrowPlant(spec, rules,
+                  DeriveSeed(root_seed, uint64_t(episode), "neighbour_" + std::to_string(k))),
+        offsets[k]));
+  return out;
+}
 
 EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
                          const std::filesystem::path& figure_dir) {
@@ -24,22 +46,13 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
   ep.plant_seed = DeriveSeed(config.seed, uint64_t(index), "plant");
 
   auto t0 = Clock::now();
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(config.plant.grapevine, config.rules, ep.plant_seed, config.plant.cane_rules);
-  // Neighbours: the same kind of vine, each from its own seed of this episode.
-  sim::Neighbours neighbours;
-  const std::vector<Vec3> offsets = sim::NeighbourOffsets(config.scene, plant);
-  for (size_t k = 0; k < offsets.size(); ++k)
-    neighbours.push_back(plants::Translated(
-        plants::GrowGrapevine(config.plant.grapevine, config.rules,
-                              DeriveSeed(config.seed, uint64_t(index), "neighbour_" + std::to_string(k)),
-                              config.plant.cane_rules),
-        offsets[k]));
+  const ScenePlants grown = GrowScenePlants(config.plant, config.rules, config.scene, config.seed, index);
+  const plants::PlantModel& plant = grown.target;
   ep.timing_s["grow"] = Seconds(t0);
   ep.regions = int(plant.regions.size());
 
   t0 = Clock::now();
-  const sim::Scene scene = sim::AssembleScene(config.scene, plant, neighbours);
+  const sim::Scene scene = sim::AssembleScene(config.scene, plant, grown.neighbours);
   const sim::EmbreeRenderer renderer(scene);
   std::vector<Vec3> targets;
   for (const auto& region : plant.regions) targets.push_back(region.anchor);

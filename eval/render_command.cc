@@ -33,29 +33,7 @@ bool LooksLikeFile(const std::string& s) {
          (s.size() > 4 && s.compare(s.size() - 4, 4, ".txt") == 0);
 }
 
-plants::PlantModel GrowPlant(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                             uint64_t seed) {
-  if (spec.species != "grapevine")
-    throw InputError("plant.species = '" + spec.species +
-                     "': only grapevine can be grown yet (the sweet pepper generator arrives with "
-                     "issue 4)");
-  return plants::GrowGrapevine(spec.grapevine, rules, seed, spec.cane_rules);
-}
-
 }  // namespace
-
-ScenePlants GrowScenePlants(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                            const sim::SceneParams& scene, uint64_t root_seed, int episode) {
-  ScenePlants out;
-  out.target = GrowPlant(spec, rules, DeriveSeed(root_seed, uint64_t(episode), "plant"));
-  const std::vector<Vec3> offsets = sim::NeighbourOffsets(scene, out.target);
-  for (size_t k = 0; k < offsets.size(); ++k)
-    out.neighbours.push_back(plants::Translated(
-        GrowPlant(spec, rules,
-                  DeriveSeed(root_seed, uint64_t(episode), "neighbour_" + std::to_string(k))),
-        offsets[k]));
-  return out;
-}
 
 int RunRenderCommand(const std::vector<std::string>& args, const std::string& trajectory,
                      const std::string& camera, const std::string& out, bool preview) {

@@ -58,18 +58,6 @@ struct RenderConfig {
   }
 };
 
-// The plants of a scene: the target and its neighbours, moved to their places.
-struct ScenePlants {
-  plants::PlantModel target;
-  sim::Neighbours neighbours;
-};
-
-// Grows the target from the stream (root_seed, episode, "plant") and each
-// neighbour from (root_seed, episode, "neighbour_K"), so a rendered scene
-// holds the plants of the experiment episode with the same seed.
-ScenePlants GrowScenePlants(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                            const sim::SceneParams& scene, uint64_t root_seed, int episode);
-
 // `args`: SCENE.yaml and key=value overrides; `trajectory` and `camera` are
 // the flags' values, empty when not given. Returns the exit code; bad input
 // throws InputError (exit 2) and leaves no output folder.
