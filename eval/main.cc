@@ -14,6 +14,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/staged_dir.h"
 #include "eval/compare.h"
 #include "eval/experiment.h"
 #include "eval/metrics.h"
@@ -57,21 +58,6 @@ std::string UtcStamp() {
   return buf;
 }
 
-// Prepares an empty output folder: refuses to overwrite a non-empty one.
-void RequireFreshDir(const fs::path& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec))
-    throw InputError(dir.string() + ": output folder exists and is not empty");
-}
-
-// Moves a completed staging folder into place.
-void Publish(const fs::path& staging, const fs::path& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) fs::remove(dir, ec);  // empty, checked before
-  fs::rename(staging, dir, ec);
-  if (ec) throw InputError(dir.string() + ": cannot move results into place: " + ec.message());
-}
-
 int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   std::string file;
   std::vector<std::string> overrides;
@@ -85,18 +71,14 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   if (out_arg.empty())
     for (int k = 2; fs::exists(dir); ++k)
       dir = fs::path("results/runs") / (UtcStamp() + "-" + config.name + "-" + std::to_string(k));
-  RequireFreshDir(dir);
-  const fs::path staging = dir.string() + ".partial";
-  std::error_code ec;
-  fs::remove_all(staging, ec);
+  StagedDir staged(dir);  // removed again unless published
+  const fs::path& staging = staged.path();
   fs::create_directories(staging / "figures");
 
   std::cerr << "prunebench: experiment '" << config.name << "' from " << file << ", " << config.episodes
             << " episode(s), seed " << config.seed << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  ExperimentResult result;
-  try {
-    result = RunExperiment(config, staging / "figures", [&](int done, int total, const EpisodeResult& e) {
+  const ExperimentResult result = RunExperiment(config, staging / "figures", [&](int done, int total, const EpisodeResult& e) {
       char line[256];
       std::snprintf(line, sizeof(line),
                     "  [%d/%d] episode %d (plant seed %llu): %d regions, %d frames, %zu points, "
@@ -108,12 +90,8 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
                         e.timing_s.at("eval"));
       std::cerr << line << std::flush;
     });
-    WriteRunFiles(staging, config, result, resolved);
-  } catch (...) {
-    fs::remove_all(staging, ec);
-    throw;
-  }
-  Publish(staging, dir);
+  WriteRunFiles(staging, config, result, resolved);
+  staged.Publish();
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\n" << HeadlineTable(result.metrics);
@@ -149,22 +127,14 @@ int Grow(const std::string& species, uint64_t seed, const std::vector<std::strin
   std::vector<std::string> overrides;
   SplitArgs(args, &file, &overrides, "a parameter file");
   const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
-  RequireFreshDir(out);
+  StagedDir staged(out);  // removed again unless published
   const plants::PlantModel plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed, cfg.cane_rules);
-  const fs::path staging = out + ".partial";
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-  fs::create_directories(staging);
-  try {
-    WriteFileAtomic(staging / "plant.json", DumpJson(plants::PlantToJson(plant)));
-    plants::WritePlantPly(staging / "plant.ply", plant);
-    plants::WritePlantObj(staging / "plant.obj", plant);
-    plants::WritePreviewPng(staging / "preview.png", plant);
-  } catch (...) {
-    fs::remove_all(staging, ec);
-    throw;
-  }
-  Publish(staging, out);
+  const fs::path& staging = staged.path();
+  WriteFileAtomic(staging / "plant.json", DumpJson(plants::PlantToJson(plant)));
+  plants::WritePlantPly(staging / "plant.ply", plant);
+  plants::WritePlantObj(staging / "plant.obj", plant);
+  plants::WritePreviewPng(staging / "preview.png", plant);
+  staged.Publish();
   std::printf("grapevine seed %llu: %zu organs, %zu pruning regions, %zu cuts -> %s\n",
               static_cast<unsigned long long>(seed), plant.organs.size(), plant.regions.size(),
               plant.cuts.size(), out.c_str());
