@@ -1,13 +1,14 @@
 # plants/agronomy: pruning rules on a PlantGraph; linked by the pipeline too.
 add_library(prunebench_agronomy
-  agronomy/plant_graph.cc agronomy/spur_pruning.cc agronomy/cane_pruning.cc)
+  agronomy/plant_graph.cc agronomy/spur_pruning.cc agronomy/cane_pruning.cc
+  agronomy/deleafing.cc)
 add_library(prunebench::agronomy ALIAS prunebench_agronomy)
 target_link_libraries(prunebench_agronomy PUBLIC prunebench::core)
 
 # OpenCV draws the preview; its headers stay in preview.cc.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(prunebench_plants
-  plant_model.cc vine_builder.cc grapevine.cc preview.cc)
+  plant_model.cc surface_mesh.cc vine_builder.cc grapevine.cc pepper.cc preview.cc)
 add_library(prunebench::plants ALIAS prunebench_plants)
 target_link_libraries(prunebench_plants PUBLIC prunebench::core prunebench::agronomy
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)

@@ -42,6 +42,12 @@ Json OrganToJson(const Organ& o) {
   }
   j["position"] = Vec3ToJson(o.position);
   j["radius"] = o.radius;
+  if (!o.mesh.empty()) {
+    Json v = Json::array(), t = Json::array();
+    for (const Vec3& p : o.mesh.vertices) v.push_back(Json::array({p.x(), p.y(), p.z()}));
+    for (const auto& f : o.mesh.triangles) t.push_back(Json::array({f[0], f[1], f[2]}));
+    j["mesh"] = Json{{"vertices", std::move(v)}, {"triangles", std::move(t)}};
+  }
   // Nodes always carry bud and rank; other point organs only when set.
   if (o.cls == SemanticClass::kNode || !o.bud_direction.isZero(0.0))
     j["bud_direction"] = Vec3ToJson(o.bud_direction);
@@ -49,6 +55,54 @@ Json OrganToJson(const Organ& o) {
   if (o.cls == SemanticClass::kNode || o.rank != 0) j["rank"] = o.rank;
   if (o.basal) j["basal"] = true;
   return j;
+}
+
+SurfaceMesh MeshFromJson(const Json& j, const std::string& where) {
+  SurfaceMesh m;
+  const Json& v = JsonField(j, "vertices", where);
+  const Json& t = JsonField(j, "triangles", where);
+  if (!v.is_array() || !t.is_array() || t.empty())
+    throw InputError(where + ": 'vertices' and 'triangles' must be non-empty arrays");
+  for (size_t i = 0; i < v.size(); ++i) {
+    bool ok = v[i].is_array() && v[i].size() == 3;
+    for (size_t k = 0; ok && k < 3; ++k) ok = v[i][k].is_number() && std::isfinite(v[i][k].get<double>());
+    if (!ok) throw InputError(where + ": vertex " + std::to_string(i) + " must be [x, y, z], got " + v[i].dump());
+    m.vertices.emplace_back(v[i][0].get<double>(), v[i][1].get<double>(), v[i][2].get<double>());
+  }
+  for (size_t i = 0; i < t.size(); ++i) {
+    bool ok = t[i].is_array() && t[i].size() == 3;
+    for (size_t k = 0; ok && k < 3; ++k)
+      ok = t[i][k].is_number_integer() && t[i][k].get<int64_t>() >= 0 && t[i][k].get<int64_t>() < int64_t(v.size());
+    if (!ok)
+      throw InputError(where + ": triangle " + std::to_string(i) + " must be 3 vertex indices below " +
+                       std::to_string(v.size()) + ", got " + t[i].dump());
+    m.triangles.emplace_back(t[i][0].get<int>(), t[i][1].get<int>(), t[i][2].get<int>());
+  }
+  return m;
+}
+
+Json PotToJson(const Pot& p) {
+  return Json{{"base", Vec3ToJson(p.base)}, {"top_diameter", p.top_diameter},
+              {"bottom_diameter", p.bottom_diameter}, {"height", p.height},
+              {"soil_depth", p.soil_depth}, {"wall", p.wall}};
+}
+
+Pot PotFromJson(const Json& j, const std::string& where) {
+  Pot p;
+  p.base = JsonVec3(j, "base", where);
+  auto positive = [&](const char* key) {
+    const double v = JsonNumber(j, key, where);
+    if (!(v > 0)) throw InputError(where + ": field '" + key + "' must be positive");
+    return v;
+  };
+  p.top_diameter = positive("top_diameter");
+  p.bottom_diameter = positive("bottom_diameter");
+  p.height = positive("height");
+  p.wall = positive("wall");
+  p.soil_depth = JsonNumber(j, "soil_depth", where);
+  if (p.soil_depth < 0 || p.soil_depth >= p.height)
+    throw InputError(where + ": field 'soil_depth' must be in [0, height)");
+  return p;
 }
 
 bool OptionalBool(const Json& j, const char* key, const std::string& where) {
@@ -95,9 +149,10 @@ Organ OrganFromJson(const Json& j, const std::string& where) {
     o.bud_direction = JsonVec3(j, "bud_direction", where);
   if (j.contains("bud")) {
     o.bud = JsonString(j, "bud", where);
-    if (o.bud != "up" && o.bud != "down" && o.bud != "side")
-      throw InputError(where + ": field 'bud' = '" + o.bud + "': expected up, down or side");
+    if (o.bud != "up" && o.bud != "down" && o.bud != "side" && o.bud != "flower")
+      throw InputError(where + ": field 'bud' = '" + o.bud + "': expected up, down, side or flower");
   }
+  if (j.contains("mesh")) o.mesh = MeshFromJson(j["mesh"], where + ": field 'mesh'");
   if (o.cls == SemanticClass::kNode || j.contains("rank")) o.rank = int(JsonInt(j, "rank", where));
   o.basal = OptionalBool(j, "basal", where);
   return o;
@@ -234,6 +289,7 @@ Json PlantToJson(const PlantModel& plant) {
   j["pruning_regions"] = std::move(regions);
   j["cuts"] = agronomy::CutsToJson(plant.cuts);
   if (plant.trellis) j["trellis"] = TrellisToJson(*plant.trellis);
+  if (plant.pot) j["pot"] = PotToJson(*plant.pot);
   return j;
 }
 
@@ -298,6 +354,7 @@ PlantModel PlantFromJson(const Json& j, const std::string& where) {
   for (const auto& c : plant.cuts)
     organ_ref(c.organ, where + ": cut " + std::to_string(c.id), "organ", false);
   if (j.contains("trellis")) plant.trellis = TrellisFromJson(j["trellis"], where + ": trellis");
+  if (j.contains("pot")) plant.pot = PotFromJson(j["pot"], where + ": pot");
   return plant;
 }
 
@@ -316,6 +373,7 @@ PlantModel Translated(const PlantModel& plant, const Vec3& offset) {
   for (Organ& o : out.organs) {
     for (auto& q : o.skeleton) q.head<3>() += offset;
     if (o.skeleton.empty()) o.position += offset;
+    for (Vec3& v : o.mesh.vertices) v += offset;
   }
   for (auto& r : out.regions) r.anchor += offset;
   for (auto& c : out.cuts) c.position += offset;
@@ -324,6 +382,7 @@ PlantModel Translated(const PlantModel& plant, const Vec3& offset) {
       w.y += offset.y();
       w.z += offset.z();
     }
+  if (out.pot) out.pot->base += offset;
   return out;
 }
 
@@ -366,6 +425,21 @@ void WritePlantPly(const std::filesystem::path& path, const PlantModel& plant) {
           }
         }
       }
+    } else if (!o.mesh.empty()) {
+      // A barycentric grid on each triangle, about kPlySpacing apart.
+      for (const auto& tri : o.mesh.triangles) {
+        const Vec3 &a = o.mesh.vertices[size_t(tri[0])], &b = o.mesh.vertices[size_t(tri[1])],
+                   &c = o.mesh.vertices[size_t(tri[2])];
+        const Vec3 n = (b - a).cross(c - a);
+        if (n.norm() < 1e-15) continue;
+        const double edge = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const int steps = std::max(1, int(std::ceil(edge / kPlySpacing)));
+        for (int i = 0; i < steps; ++i)
+          for (int k = 0; i + k < steps; ++k) {
+            const double u = (i + 1.0 / 3) / steps, v = (k + 1.0 / 3) / steps;
+            emit(a + u * (b - a) + v * (c - a), n.normalized(), o);
+          }
+      }
     } else if (o.radius > 0) {
       const double area = 4 * std::numbers::pi * o.radius * o.radius;
       const int pts = std::max(12, int(std::ceil(area / (kPlySpacing * kPlySpacing))));
@@ -398,9 +472,13 @@ void WritePlantObj(const std::filesystem::path& path, const PlantModel& plant) {
     out += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + "\n";
   };
   for (const auto& o : plant.organs) {
-    if (!IsTubular(o) && o.radius <= 0) continue;
+    if (!IsTubular(o) && o.radius <= 0 && o.mesh.empty()) continue;
     out += "g organ_" + std::to_string(o.id) + "_" + std::string(ClassName(o.cls)) + "\n";
-    if (IsTubular(o)) {
+    if (!o.mesh.empty()) {
+      const size_t first = next_vertex;
+      for (const Vec3& v : o.mesh.vertices) vertex(v);
+      for (const auto& t : o.mesh.triangles) face(first + size_t(t[0]), first + size_t(t[1]), first + size_t(t[2]));
+    } else if (IsTubular(o)) {
       // Rings of kObjRing vertices, quads split into triangles, capped ends.
       const auto frames = SkeletonFrames(o.skeleton);
       const size_t first = next_vertex;

@@ -11,6 +11,7 @@
 #include "core/file_io.h"
 #include "core/geometry.h"
 #include "plants/agronomy/plant_graph.h"
+#include "plants/surface_mesh.h"
 
 namespace pb::plants {
 
@@ -40,7 +41,23 @@ struct Organ {
   bool broken = false;  // a cane snapped along its length
   bool wound = false;   // the organ ends in an old pruning wound
   bool basal = false;   // nodes: a basal bud below the count nodes
-  std::string bud;      // nodes: "up", "down" or "side" (agronomy::ClassifyBud); empty if unset
+  // nodes: "up", "down" or "side" (agronomy::ClassifyBud); pepper fruit-class
+  // organs: "flower" for a flower bud (a sphere); empty if unset
+  std::string bud;
+  // Leaf blades and fruit: their surface; `position` is then the centre and
+  // `radius` half the organ's width (fruit) or length (leaf).
+  SurfaceMesh mesh;
+};
+
+// A pot with soil, standing on the ground: a frustum with a rim, the soil
+// surface `soil_depth` below the rim.
+struct Pot {
+  Vec3 base = Vec3::Zero();  // centre of the pot's bottom
+  double top_diameter = 0.0;     // m, outside at the rim
+  double bottom_diameter = 0.0;  // m
+  double height = 0.0;           // m
+  double soil_depth = 0.0;       // m below the rim
+  double wall = 0.006;           // m, wall thickness at the rim
 };
 
 // A trellis wire, straight along the row (x) at (y, z).
@@ -75,9 +92,10 @@ struct PlantModel {
   std::vector<agronomy::GraphRegion> regions;
   std::vector<agronomy::Cut> cuts;
   std::optional<Trellis> trellis;  // none for plants without one (pots, hand-made tests)
+  std::optional<Pot> pot;          // a potted plant's own pot (pepper); vines in pots keep it in the trellis
 };
 
-// The plant moved by `offset` (organs, regions, cuts, trellis wires).
+// The plant moved by `offset` (organs and their meshes, regions, cuts, trellis wires, pot).
 PlantModel Translated(const PlantModel& plant, const Vec3& offset);
 
 // The true plant graph: axes and radii from the skeletons, cane diameters by

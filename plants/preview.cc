@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config.h"
 #include "core/error.h"
 #include "core/file_io.h"
 
@@ -33,10 +34,11 @@ std::array<uint8_t, 3> WoodColor(const Organ& o) {
 // in one view.
 struct Item {
   double depth;   // larger is nearer the viewer
-  int kind;       // 0 segment, 1 disc, 2 box (half width `radius` around a..b)
+  int kind;       // 0 segment, 1 disc, 2 box (half width `radius` around a..b), 3 triangle a, b, c
   Vec3 a, b;      // segment ends, the disc centre in a, or the box's bottom and top centres
   double radius;  // m
   std::array<uint8_t, 3> color;
+  Vec3 c = Vec3::Zero();  // triangles: the third corner
 };
 
 }  // namespace
@@ -81,7 +83,12 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
   };
   for (const Organ& o : plant.organs) {
     for (const auto& q : o.skeleton) extend(q.head<3>(), q[3]);
-    if (o.skeleton.empty()) extend(o.position, o.radius);
+    if (o.skeleton.empty() && o.mesh.empty()) extend(o.position, o.radius);
+    for (const Vec3& v : o.mesh.vertices) extend(v, 0.0);
+  }
+  if (plant.pot) {
+    extend(plant.pot->base, 0.5 * plant.pot->top_diameter);
+    extend(plant.pot->base + Vec3(0, 0, plant.pot->height), 0.5 * plant.pot->top_diameter);
   }
   if (!(lo.x() <= hi.x())) lo = hi = Vec3::Zero();
   std::vector<double> posts;
@@ -175,7 +182,16 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
                           {110, 110, 120}});
     }
   }
-  // What the cuts remove is drawn pale, so the picture shows the pruned vine.
+  if (plant.pot) {
+    // The plant's own pot, its front face hiding the stem's foot in the soil.
+    const Pot& p = *plant.pot;
+    const Vec3 a = p.base, b = p.base + Vec3(0, 0, p.height);
+    const double rp = 0.5 * p.top_diameter;
+    const auto pot = ClassColor(SemanticClass::kPot);
+    items[0].push_back({p.base.y() + rp, 2, a, b, rp, pot});
+    items[1].push_back({p.base.x() + rp, 2, a, b, rp, pot});
+  }
+  // What the cuts remove is drawn pale, so the picture shows the pruned plant.
   std::vector<double> cut_from(plant.organs.size(), std::numeric_limits<double>::infinity());
   for (const agronomy::Cut& cut : plant.cuts)
     if (cut.organ >= 0 && size_t(cut.organ) < cut_from.size())
@@ -185,6 +201,12 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
   for (const Organ& o : plant.organs)
     if (o.parent >= 0 && o.parent < o.id)
       gone[size_t(o.id)] = gone[size_t(o.parent)] || o.attach_s > cut_from[size_t(o.parent)];
+  // When every leaf goes (the full deleafing truth), paling them all would
+  // only wash the picture out: the cut marks say it.
+  size_t petioles = 0, petiole_cuts = 0;
+  for (const Organ& o : plant.organs) petioles += o.cls == SemanticClass::kPetiole;
+  for (const agronomy::Cut& cut : plant.cuts) petiole_cuts += cut.type == agronomy::CutType::kPetiole;
+  if (petioles > 0 && petiole_cuts == petioles) std::fill(gone.begin(), gone.end(), 0);
   for (const Organ& o : plant.organs) {
     const bool removed = gone[size_t(o.id)];
     if (!o.skeleton.empty()) {
@@ -192,11 +214,30 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
       double s = 0;
       for (size_t i = 0; i + 1 < o.skeleton.size(); ++i) {
         const Vec3 a = o.skeleton[i].head<3>(), b = o.skeleton[i + 1].head<3>();
-        const bool cut_off = removed || s + 0.5 * (b - a).norm() > cut_from[size_t(o.id)];
+        const bool cut_off =
+            removed || (s + 0.5 * (b - a).norm() > cut_from[size_t(o.id)] && !(petioles > 0 && petiole_cuts == petioles));
         add_segment(a, b, 0.5 * (o.skeleton[i][3] + o.skeleton[i + 1][3]), cut_off ? pale(c) : c);
         s += (b - a).norm();
       }
       if (o.wound) add_disc(o.skeleton.back().head<3>(), 0.8 * o.skeleton.back()[3], {225, 205, 160});
+    } else if (!o.mesh.empty()) {
+      // Leaves and fruit: their triangles, shaded by how squarely each faces the viewer.
+      const auto base = removed ? pale(ClassColor(o.cls)) : ClassColor(o.cls);
+      for (const auto& t : o.mesh.triangles) {
+        const Vec3 &a = o.mesh.vertices[size_t(t[0])], &b = o.mesh.vertices[size_t(t[1])],
+                   &c = o.mesh.vertices[size_t(t[2])];
+        const Vec3 n = (b - a).cross(c - a).normalized();
+        const Vec3 centre = (a + b + c) / 3.0;
+        for (int view = 0; view < 2; ++view) {
+          const double facing = std::abs(view == 0 ? n.y() : n.x());
+          auto color = base;
+          for (auto& v : color) v = uint8_t(std::lround(v * (0.7 + 0.3 * facing)));
+          items[view].push_back({view == 0 ? centre.y() : centre.x(), 3, a, b, 0.0, color, c});
+        }
+      }
+    } else if (o.cls != SemanticClass::kNode && o.radius > 0) {
+      // Other point organs (pepper flower buds).
+      add_disc(o.position, o.radius, removed ? pale(ClassColor(o.cls)) : ClassColor(o.cls));
     } else if (o.cls == SemanticClass::kNode && o.radius > 0) {
       const bool cut_off = removed || (o.parent >= 0 && o.attach_s > cut_from[size_t(o.parent)]);
       const auto c = cut_off ? pale(ClassColor(SemanticClass::kNode)) : ClassColor(SemanticClass::kNode);
@@ -218,6 +259,9 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
       const int thick = std::max(1, int(std::lround(2 * it.radius * L.scale)));
       if (it.kind == 0) {
         cv::line(img, pt(it.a, view), pt(it.b, view), Bgr(it.color), thick, cv::LINE_AA, 4);
+      } else if (it.kind == 3) {
+        const cv::Point tri[3] = {pt(it.a, view), pt(it.b, view), pt(it.c, view)};
+        cv::fillConvexPoly(img, tri, 3, Bgr(it.color), cv::LINE_AA, 4);
       } else if (it.kind == 2) {
         const Eigen::Vector2d lo2 = L.Project(it.a, view), hi2 = L.Project(it.b, view);
         const double half = it.radius * L.scale;
@@ -252,19 +296,24 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
   }
 
   // Title and legend.
-  const std::string training =
-      plant.params.contains("grapevine") && plant.params["grapevine"].contains("training")
-          ? plant.params["grapevine"]["training"].get<std::string>()
-          : std::string();
-  const std::string preset =
-      plant.params.contains("grapevine") && plant.params["grapevine"].contains("preset")
-          ? plant.params["grapevine"]["preset"].get<std::string>()
-          : std::string();
+  // The generator's parameters sit under the species' name.
+  const Json empty = Json::object();
+  const Json& gen = plant.params.contains(plant.species) ? plant.params.at(plant.species) : empty;
+  const std::string training = gen.contains("training") ? gen.at("training").get<std::string>() : std::string();
+  const std::string preset = gen.contains("preset") ? gen.at("preset").get<std::string>() : std::string();
   std::string title = plant.species + " seed " + std::to_string(plant.seed);
   if (!training.empty()) title += ", " + training;
   if (!preset.empty() && preset != "none") title += " (" + preset + ")";
-  title += ": " + std::to_string(plant.regions.size()) + " pruning regions, " +
-           std::to_string(plant.cuts.size()) + " cuts";
+  if (plant.params.contains("drawn") && plant.params.at("drawn").contains("growth_stage"))
+    title += ", stage " + FormatDouble(std::round(plant.params.at("drawn").at("growth_stage").get<double>() * 100) / 100);
+  if (plant.species == "pepper") {
+    size_t petioles = 0;
+    for (const Organ& o : plant.organs) petioles += o.cls == SemanticClass::kPetiole;
+    title += ": " + std::to_string(petioles) + " petioles, " + std::to_string(plant.cuts.size()) + " cuts";
+  } else {
+    title += ": " + std::to_string(plant.regions.size()) + " pruning regions, " +
+             std::to_string(plant.cuts.size()) + " cuts";
+  }
   // The title shrinks to fit narrow pictures.
   int baseline = 0;
   const double title_w = cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, 0.7, 2, &baseline).width;
@@ -287,7 +336,7 @@ RgbImage RenderPreview(const PlantModel& plant, int height_px, PreviewLayout* la
     x += 28 + 10 * int(ClassName(c).size());
   }
   x = kMargin;
-  if (!plant.cuts.empty()) {
+  if (!plant.cuts.empty() && !(petioles > 0 && petiole_cuts == petioles)) {
     cv::putText(img, "pale: removed by the cuts", {x, row2}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     x += 240;

@@ -91,9 +91,9 @@ Vec3 FromAngles(double lean, double azimuth) {
   return {std::sin(lean) * std::cos(azimuth), std::sin(lean) * std::sin(azimuth), std::cos(lean)};
 }
 
-std::vector<Vec3> Resample(const std::vector<Vec3>& dense) {
+std::vector<Vec3> Resample(const std::vector<Vec3>& dense, double step) {
   const Polyline line(dense);
-  const int n = std::max(1, int(std::ceil(line.length() / kStep)));
+  const int n = std::max(1, int(std::ceil(line.length() / step)));
   std::vector<Vec3> out;
   out.reserve(size_t(n) + 1);
   for (int i = 0; i <= n; ++i) out.push_back(line.PointAt(line.length() * i / n));

@@ -23,8 +23,8 @@ inline constexpr double kWireClearance = 0.0002;  // m; what the collision test 
 double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
 // Unit vector with polar angle `lean` from +z and azimuth `azimuth` (from +x).
 Vec3 FromAngles(double lean, double azimuth);
-// A dense curve resampled at about kStep arc-length spacing, both ends kept.
-std::vector<Vec3> Resample(const std::vector<Vec3>& dense);
+// A dense curve resampled at about `step` arc-length spacing, both ends kept.
+std::vector<Vec3> Resample(const std::vector<Vec3>& dense, double step = kStep);
 std::vector<Eigen::Vector4d> ToSkeleton(const std::vector<Vec3>& p, const std::vector<double>& r);
 // Points whose tube (radius r) would cut into `wire` pushed radially out of
 // it in the y-z plane, so wood lies on a wire instead of through it.

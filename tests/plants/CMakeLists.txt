@@ -1,5 +1,5 @@
 # tests for plants and plants/agronomy
 pb_add_test(plants_test
   SOURCES plant_graph_test.cc spur_pruning_test.cc cane_pruning_test.cc plant_model_test.cc grapevine_test.cc
-    preview_test.cc
+    preview_test.cc pepper_test.cc
   LIBS prunebench::plants)
