@@ -17,6 +17,7 @@ namespace {
 Json OrgansJson(const pipeline::PipelineResult& result) {
   Json j = Json::object();
   j["schema"] = "prunebench.organs/1";
+  j["crop"] = result.crop;
   Json organs = Json::array();
   for (const auto& o : result.graph.organs) {
     Json e = Json::object();
@@ -26,6 +27,7 @@ Json OrgansJson(const pipeline::PipelineResult& result) {
     e["attach_s"] = o.attach_s;
     if (o.axis.points().empty()) {
       e["position"] = agronomy::Vec3ToJson(o.position);
+      if (o.diameter > 0) e["diameter"] = o.diameter;  // fruits
     } else {
       Json skeleton = Json::array();
       const auto& points = o.axis.points();
@@ -74,7 +76,8 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   const SensorStream stream = pipeline::ReadSensorStream(dataset);
   const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto t1 = Clock::now();
-  const pipeline::PipelineResult result = pipeline::RunPipeline(stream, config.pipeline, config.rules);
+  const pipeline::PipelineResult result =
+      pipeline::RunPipeline(stream, config.pipeline, config.rules, config.deleafing);
   const double pipeline_s = std::chrono::duration<double>(Clock::now() - t1).count();
 
   Json cuts = Json::object();
@@ -93,9 +96,9 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   WriteFileAtomic(staged.path() / "timings.json", DumpJson(timings));
   WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
   staged.Publish();
-  std::printf("%zu frames -> %zu points, %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
-              stream.frames.size(), result.cloud.size(), result.instances.size(), result.cuts.size(),
-              out.c_str(), read_s, pipeline_s);
+  std::printf("%zu frames -> %zu points (%s), %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
+              stream.frames.size(), result.cloud.size(), result.crop.c_str(), result.instances.size(),
+              result.cuts.size(), out.c_str(), read_s, pipeline_s);
   return 0;
 }
 

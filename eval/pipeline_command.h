@@ -9,7 +9,8 @@
 //   DIR/timings.json        reading and per-stage wall times
 //   DIR/config.resolved.yaml  the pipeline parameters used
 // Overrides take the dotted paths of an experiment: `pipeline.fusion.*`,
-// `pipeline.cluster.*`, ..., and `rules.*` for the pruning rules.
+// `pipeline.cluster.*`, ..., `rules.*` for the grapevine's pruning rules and
+// `deleafing.*` for the pepper's (`pipeline.crop` picks the path).
 #pragma once
 
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "core/config.h"
 #include "pipeline/pipeline.h"
+#include "plants/agronomy/deleafing.h"
 #include "plants/agronomy/spur_pruning.h"
 
 namespace pb::eval {
@@ -24,11 +26,13 @@ namespace pb::eval {
 struct PipelineCommandConfig {
   pipeline::PipelineParams pipeline;
   agronomy::SpurPruningParams rules;
+  agronomy::DeleafingParams deleafing;
 
   template <class A>
   void Visit(A& a) {
     a("pipeline", pipeline, "perception and pruning pipeline");
     a("rules", rules, "pruning rules the pipeline applies to its estimated graph");
+    a("deleafing", deleafing, "deleafing rules the pepper path applies to its estimated graph");
   }
 };
 

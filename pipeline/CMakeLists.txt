@@ -4,7 +4,7 @@
 # thin-branch geometry (skeleton.h, circle_fit.h) is our own for the reasons
 # given there.
 add_library(prunebench_pipeline
-  backproject.cc circle_fit.cc clustering.cc neighbors.cc organ_graph.cc pipeline.cc
+  backproject.cc circle_fit.cc clustering.cc neighbors.cc organ_graph.cc petioles.cc pipeline.cc
   skeleton.cc voxel_fusion.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)

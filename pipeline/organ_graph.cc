@@ -189,24 +189,7 @@ double AttachToParent(const GraphOrgan& parent, const std::vector<Vec3>& touchin
   const Vec3 base = pa.PointAt(*attach_s);
   const double r_parent = pa.Interpolate(parent.radius, *attach_s);
   if ((a0 - base).norm() > 2.0 * r_parent + 2.0 * slice) return 0.0;
-  // Axis vertices behind the base (a child continuing out of its parent's
-  // end overlaps it a little) are dropped, so the axis does not fold back.
-  std::vector<Vec3> pts = axis->points();
-  std::vector<double> r = *radius;
-  size_t first = 0;
-  while (first + 2 < pts.size() && (pts[first] - base).dot(pts[first + 1] - pts[first]) <= 0)
-    ++first;
-  const double dropped = axis->arc_lengths()[first];
-  pts.erase(pts.begin(), pts.begin() + first);
-  r.erase(r.begin(), r.begin() + first);
-  const double gap = (pts.front() - base).norm();
-  if (gap > 1e-6) {
-    pts.insert(pts.begin(), base);
-    r.insert(r.begin(), r.front());
-  }
-  *axis = Polyline(pts);
-  *radius = r;
-  return gap - dropped;
+  return StartAxisAt(base, axis, radius);
 }
 
 // An organ under construction, with what a later refit needs.

@@ -13,8 +13,35 @@ double Seconds(Clock::time_point since) {
 
 }  // namespace
 
+std::string ChooseCrop(const SemanticCloud& cloud, const std::string& crop) {
+  if (crop != "auto") return crop;
+  size_t vine = 0, pepper = 0;
+  for (const SemanticPoint& p : cloud) {
+    switch (FromId(p.cls)) {
+      case SemanticClass::kTrunk:
+      case SemanticClass::kCordon:
+      case SemanticClass::kArm:
+      case SemanticClass::kSpur:
+      case SemanticClass::kCane:
+      case SemanticClass::kNode:
+        ++vine;
+        break;
+      case SemanticClass::kStem:
+      case SemanticClass::kPetiole:
+      case SemanticClass::kLeaf:
+      case SemanticClass::kFruit:
+        ++pepper;
+        break;
+      default:
+        break;
+    }
+  }
+  return pepper > vine ? "pepper" : "grapevine";
+}
+
 PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& params,
-                           const agronomy::SpurPruningParams& rules) {
+                           const agronomy::SpurPruningParams& rules,
+                           const agronomy::DeleafingParams& deleafing) {
   PipelineResult result;
   double backproject_s = 0.0, fusion_s = 0.0;
   VoxelFusion fusion(params.fusion);
@@ -34,6 +61,19 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
   fusion_s += Seconds(t0);
   result.timings_s["backproject"] = backproject_s;
   result.timings_s["fusion"] = fusion_s;
+
+  result.crop = ChooseCrop(result.cloud, params.crop);
+  if (result.crop == "pepper") {
+    t0 = Clock::now();
+    PepperGraph pepper = BuildPepperGraph(result.cloud, params.cluster, params.pepper);
+    result.graph = std::move(pepper.graph);
+    result.instances = std::move(pepper.instances);
+    result.timings_s["pepper"] = Seconds(t0);
+    t0 = Clock::now();
+    result.cuts = agronomy::DeleafPetioles(result.graph, deleafing);
+    result.timings_s["rules"] = Seconds(t0);
+    return result;
+  }
 
   t0 = Clock::now();
   result.instances = ClusterInstances(result.cloud, params.cluster);

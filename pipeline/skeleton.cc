@@ -987,6 +987,25 @@ TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
   return fit;
 }
 
+double StartAxisAt(const Vec3& base, Polyline* axis, std::vector<double>* radius) {
+  std::vector<Vec3> pts = axis->points();
+  std::vector<double> r = *radius;
+  size_t first = 0;
+  while (first + 2 < pts.size() && (pts[first] - base).dot(pts[first + 1] - pts[first]) <= 0)
+    ++first;
+  const double dropped = axis->arc_lengths()[first];
+  pts.erase(pts.begin(), pts.begin() + first);
+  r.erase(r.begin(), r.begin() + first);
+  const double gap = (pts.front() - base).norm();
+  if (gap > 1e-6) {
+    pts.insert(pts.begin(), base);
+    r.insert(r.begin(), r.front());
+  }
+  *axis = Polyline(pts);
+  *radius = r;
+  return gap - dropped;
+}
+
 // ---------------------------------------------------------------- thickness
 
 ThicknessEstimate EstimateThickness(const std::vector<AxisCoords>& coords, double s0, double s1,

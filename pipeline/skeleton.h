@@ -102,6 +102,14 @@ struct TubeFitOptions {
 TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
                 const std::vector<int>& hints, const TubeFitOptions& options);
 
+// Starts `axis` (with its per-vertex `radius`) at `base`, a point on the
+// parent's axis where the organ starts: vertices behind the base (a child
+// continuing out of its parent's end, or a fit reaching into the parent,
+// overlaps it a little) are dropped, so the axis does not fold back, and
+// the base is prepended with the first radius. Returns how far that moved
+// the start of the arc length (the part prepended minus the part dropped).
+double StartAxisAt(const Vec3& base, Polyline* axis, std::vector<double>* radius);
+
 struct ThicknessEstimate {
   double diameter = 0.0;        // m; 0 when nothing could be measured
   std::vector<double> segment_s;  // centre arc length of each kept segment

@@ -1,7 +1,7 @@
 # Pipeline tests on synthetic inputs made in synthetic.cc (no sim/ or plants/).
 pb_add_test(pipeline_test
   SOURCES synthetic.cc backproject_test.cc fusion_test.cc clustering_test.cc
-          skeleton_test.cc organ_graph_test.cc pipeline_test.cc layering_test.cc
+          skeleton_test.cc organ_graph_test.cc pipeline_test.cc layering_test.cc petioles_test.cc
   LIBS prunebench::pipeline)
 # The dataset reader and the PNG / TUM formats under it, on hand-made folders.
 pb_add_test(dataset_reader_test SOURCES dataset_reader_test.cc LIBS prunebench::pipeline)

@@ -17,11 +17,17 @@ struct Capsule {
   uint8_t cls;
 };
 
+// Radius of segment i of a tube: a tapering tube is a stack of short
+// cylinders, each with the mean radius of its end vertices.
+double SegmentRadius(const Tube& t, size_t i) {
+  return t.radii.empty() ? t.radius : 0.5 * (t.radii[i] + t.radii[i + 1]);
+}
+
 std::vector<Capsule> Capsules(const Scene& scene) {
   std::vector<Capsule> out;
   for (const Tube& t : scene.tubes)
     for (size_t i = 0; i + 1 < t.axis.size(); ++i)
-      out.push_back({t.axis[i], t.axis[i + 1], t.radius, ToId(t.cls)});
+      out.push_back({t.axis[i], t.axis[i + 1], SegmentRadius(t, i), ToId(t.cls)});
   return out;
 }
 
@@ -38,7 +44,8 @@ bool Hidden(const Scene& scene, const Vec3& p, int skip_tube, int skip_ball) {
     if (int(t) == skip_tube) continue;
     const Tube& tube = scene.tubes[t];
     for (size_t i = 0; i + 1 < tube.axis.size(); ++i)
-      if (DistanceToSegment(p, tube.axis[i], tube.axis[i + 1]) < tube.radius - 1e-7) return true;
+      if (DistanceToSegment(p, tube.axis[i], tube.axis[i + 1]) < SegmentRadius(tube, i) - 1e-7)
+        return true;
   }
   for (size_t b = 0; b < scene.balls.size(); ++b)
     if (int(b) != skip_ball && (p - scene.balls[b].centre).norm() < scene.balls[b].radius - 1e-7)
@@ -57,6 +64,15 @@ double HitSphere(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
 }
 
 // Nearest hit of the open cylinder between a and b (caps are the balls).
+// Hit of the (two-sided) disc, or inf.
+double HitDisc(const Vec3& o, const Vec3& d, const Disc& disc) {
+  const double denom = d.dot(disc.normal);
+  if (std::abs(denom) < 1e-12) return kInf;
+  const double t = (disc.centre - o).dot(disc.normal) / denom;
+  if (t <= 0 || (o + t * d - disc.centre).norm() > disc.radius) return kInf;
+  return t;
+}
+
 double HitCylinder(const Vec3& o, const Vec3& d, const Capsule& c) {
   const Vec3 axis = c.b - c.a;
   const double len = axis.norm();
@@ -159,6 +175,72 @@ SpurRegion MakeSpurRegion(const std::vector<double>& cane_diameters, double cane
   return region;
 }
 
+PepperPlant MakePepperPlant(const PepperPlantOptions& options) {
+  PepperPlant plant;
+  constexpr double kStep = 0.002, kFork = 0.26, kDeg = M_PI / 180;
+  const auto unit = [](double azimuth, double elevation) {
+    return Vec3(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                std::sin(elevation));
+  };
+  const auto add_stem = [&](std::vector<Vec3> axis, double r0, double r1, int parent,
+                            double attach_s) {
+    std::vector<double> radii;
+    const double length = ArcLengthOf(axis, axis.back());
+    for (const Vec3& p : axis) radii.push_back(r0 + (r1 - r0) * ArcLengthOf(axis, p) / length);
+    plant.scene.tubes.push_back({axis, r0, SemanticClass::kStem, radii});
+    plant.stem_axes.push_back(std::move(axis));
+    plant.stem_radii.push_back(std::move(radii));
+    plant.stem_parent.push_back(parent);
+    plant.stem_attach_s.push_back(attach_s);
+  };
+  const auto straight = [&](const Vec3& from, const Vec3& dir, double length) {
+    std::vector<Vec3> axis;
+    const int n = int(std::ceil(length / kStep));
+    for (int k = 0; k <= n; ++k) axis.push_back(from + length * k / n * dir);
+    return axis;
+  };
+  add_stem(straight(Vec3::Zero(), Vec3::UnitZ(), kFork), 0.0045, 0.0025, -1, 0.0);
+  const Vec3 fork(0, 0, kFork);
+  for (double azimuth : {60.0, 240.0})
+    add_stem(straight(fork, unit(azimuth * kDeg, 65 * kDeg), 0.09), 0.0024, 0.0016, 0, kFork);
+
+  // A petiole: straight for 1.5 cm, then bending down at 8 rad/m; its blade
+  // hangs from the tip, 30 degrees below the horizontal.
+  const auto add_petiole = [&](int stem, double attach_s, double azimuth, double elevation,
+                               double length, double radius) {
+    std::vector<Vec3> axis{PointAlong(plant.stem_axes[stem], attach_s)};
+    for (double s = kStep; s <= length + 1e-9; s += kStep) {
+      const double e = elevation - 8.0 * std::max(0.0, s - 0.015);
+      axis.push_back(axis.back() + kStep * unit(azimuth, e));
+    }
+    plant.scene.tubes.push_back({axis, radius, SemanticClass::kPetiole});
+    const Vec3 h = unit(azimuth, 0), blade_dir = unit(azimuth, -30 * kDeg);
+    const double blade_r = 0.03;
+    plant.scene.discs.push_back({axis.back() + (blade_r - 0.002) * blade_dir,
+                                 Vec3(Vec3::UnitZ() * std::cos(30 * kDeg) + h * std::sin(30 * kDeg)),
+                                 blade_r, SemanticClass::kLeaf});
+    plant.petiole_axes.push_back(std::move(axis));
+    plant.petiole_radius.push_back(radius);
+    plant.petiole_stem.push_back(stem);
+    plant.petiole_attach_s.push_back(attach_s);
+  };
+  for (int k = 0; k < options.main_petioles; ++k) {
+    add_petiole(0, 0.05 + 0.035 * k, 137.5 * k * kDeg, 40 * kDeg, 0.055 + 0.004 * k,
+                0.0016 - 0.00008 * k);
+    if (k == options.hidden_petiole)
+      plant.scene.balls.push_back(
+          {PointAlong(plant.petiole_axes.back(), 0.03), 0.007, SemanticClass::kLeaf});
+  }
+  add_petiole(1, 0.045, 150 * kDeg, 35 * kDeg, 0.04, 0.0011);
+
+  if (options.fruit) {
+    plant.fruit_centres.push_back(0.026 * unit(120 * kDeg, 0) + Vec3(0, 0, 0.175));
+    plant.fruit_radii.push_back(0.022);
+    plant.scene.balls.push_back({plant.fruit_centres.back(), 0.022, SemanticClass::kFruit});
+  }
+  return plant;
+}
+
 SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing) {
   SemanticCloud cloud;
   const auto keep = [&](const Vec3& p, const Vec3& normal, uint8_t cls, int tube, int ball) {
@@ -170,9 +252,10 @@ SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing) 
   };
   for (size_t t = 0; t < scene.tubes.size(); ++t) {
     const Tube& tube = scene.tubes[t];
-    const int around = std::max(8, int(std::ceil(2 * M_PI * tube.radius / spacing)));
     double carry = 0;  // arc length already covered past the last sample
     for (size_t i = 0; i + 1 < tube.axis.size(); ++i) {
+      const double r = SegmentRadius(tube, i);
+      const int around = std::max(8, int(std::ceil(2 * M_PI * r / spacing)));
       const Vec3 d = tube.axis[i + 1] - tube.axis[i];
       const double len = d.norm();
       const Vec3 n = d / len;
@@ -183,7 +266,7 @@ SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing) 
         for (int k = 0; k < around; ++k) {
           const double a = 2 * M_PI * (k + 0.5 * (int(s / spacing) % 2)) / around;
           const Vec3 normal = std::cos(a) * u + std::sin(a) * v;
-          keep(c + tube.radius * normal, normal, ToId(tube.cls), int(t), -1);
+          keep(c + r * normal, normal, ToId(tube.cls), int(t), -1);
         }
       }
       carry = s - len;
@@ -203,6 +286,18 @@ SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing) 
         keep(ball.centre + ball.radius * normal, normal, ToId(ball.cls), -1, int(b));
       }
     }
+  }
+  // Discs on a square grid; both faces, so the one towards the eye.
+  for (const Disc& disc : scene.discs) {
+    const Vec3 u = AnyPerpendicular(disc.normal), v = disc.normal.cross(u);
+    const int n = int(std::ceil(disc.radius / spacing));
+    for (int i = -n; i <= n; ++i)
+      for (int k = -n; k <= n; ++k) {
+        if (std::hypot(i * spacing, k * spacing) > disc.radius) continue;
+        const Vec3 p = disc.centre + i * spacing * u + k * spacing * v;
+        const Vec3 facing = disc.normal.dot(eye - p) >= 0 ? disc.normal : Vec3(-disc.normal);
+        keep(p, facing, ToId(disc.cls), -1, -1);
+      }
   }
   return cloud;
 }
@@ -248,6 +343,9 @@ SensorFrame RenderFrame(const Scene& scene, const CameraIntrinsics& camera, cons
   for (const Ball& b : scene.balls)
     draw(b.centre, b.radius, ToId(b.cls),
          [&](const Vec3& o, const Vec3& d) { return HitSphere(o, d, b.centre, b.radius); });
+  for (const Disc& disc : scene.discs)
+    draw(disc.centre, disc.radius, ToId(disc.cls),
+         [&](const Vec3& o, const Vec3& d) { return HitDisc(o, d, disc); });
   return frame;
 }
 

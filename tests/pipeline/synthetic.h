@@ -17,6 +17,7 @@ struct Tube {
   std::vector<Vec3> axis;  // base to tip
   double radius = 0.0;
   SemanticClass cls = SemanticClass::kCane;
+  std::vector<double> radii = {};  // per axis vertex (a tapering stem); empty: `radius` throughout
 };
 
 struct Ball {
@@ -25,9 +26,19 @@ struct Ball {
   SemanticClass cls = SemanticClass::kNode;
 };
 
+// A flat round blade without thickness, seen from both sides (a leaf that
+// hides what is behind it).
+struct Disc {
+  Vec3 centre = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();  // unit
+  double radius = 0.0;
+  SemanticClass cls = SemanticClass::kLeaf;
+};
+
 struct Scene {
   std::vector<Tube> tubes;
   std::vector<Ball> balls;
+  std::vector<Disc> discs;
 };
 
 // Axis of a tube that starts at `start` going horizontally along `dir`, runs
@@ -55,6 +66,33 @@ struct SpurRegion {
   std::vector<std::vector<Vec3>> node_centres;
 };
 SpurRegion MakeSpurRegion(const std::vector<double>& cane_diameters, double cane_rise = 0.22);
+
+// A sweet-pepper-like plant around the z axis: a vertical main stem
+// tapering from 4.5 to 2.5 mm radius over 0.26 m, forking there into two
+// branches; petioles on the main stem every 3.5 cm from 5 cm up, 137.5
+// degrees apart, leaving the stem axis 40 degrees upward and drooping
+// towards the tip, each with a leaf blade (a disc) hanging from its tip; one
+// petiole on a fork branch; a fruit beside the stem touching no organ. Axes
+// start on their parent's axis, as a plant graph has them.
+struct PepperPlantOptions {
+  int main_petioles = 6;
+  int hidden_petiole = -1;  // this main-stem petiole's middle is inside a leaf (ball); -1: none
+  bool fruit = true;
+};
+struct PepperPlant {
+  Scene scene;
+  std::vector<std::vector<Vec3>> stem_axes;     // main stem, then the fork branches
+  std::vector<std::vector<double>> stem_radii;  // per axis vertex
+  std::vector<int> stem_parent;                 // index into stem_axes, -1 for the main stem
+  std::vector<double> stem_attach_s;
+  std::vector<std::vector<Vec3>> petiole_axes;  // main stem's from the bottom, then the branch's
+  std::vector<double> petiole_radius;
+  std::vector<int> petiole_stem;                // index into stem_axes
+  std::vector<double> petiole_attach_s;
+  std::vector<Vec3> fruit_centres;
+  std::vector<double> fruit_radii;
+};
+PepperPlant MakePepperPlant(const PepperPlantOptions& options = {});
 
 // Surface points of the scene visible from `eye` in the sense of "facing it"
 // (normal towards the eye) and not inside another primitive, on a grid of

@@ -222,7 +222,7 @@ TEST(PlantModel, AttributesAndTrellisRoundTripAndAreChecked) {
   while (j["organs"][node]["class"] != "node") ++node;
   Json bad = j;
   bad["organs"][node]["bud"] = "north";
-  EXPECT_NE(read(bad).find("field 'bud' = 'north': expected up, down or side"), std::string::npos) << read(bad);
+  EXPECT_NE(read(bad).find("field 'bud' = 'north': expected up, down, side or flower"), std::string::npos) << read(bad);
   bad = j;
   bad["organs"][0]["wood_age"] = -1;
   EXPECT_NE(read(bad).find("organ 0: field 'wood_age' must not be negative"), std::string::npos);
