@@ -1,7 +1,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(prunebench_eval
-  compare.cc experiment.cc figures.cc matching.cc metrics.cc report.cc)
+  compare.cc experiment.cc figures.cc matching.cc metrics.cc reference.cc report.cc)
 add_library(prunebench::eval ALIAS prunebench_eval)
 # The render and pipeline commands and the trajectory preview (issue 5).
 target_sources(prunebench_eval PRIVATE render_command.cc pipeline_command.cc trajectory_preview.cc)

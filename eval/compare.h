@@ -44,7 +44,9 @@ struct Comparison {
   bool regressed() const;
 };
 
-// InputError when either document is not a prunebench summary.
+// InputError when either document is not a prunebench summary. Only the
+// "metrics" blocks are judged: a "reference" block (eval/reference.h) is the
+// run's own yardstick, not a result to hold against a baseline.
 Comparison CompareSummaries(const Json& baseline, const Json& current, const Tolerances& tol,
                             const std::string& baseline_name, const std::string& current_name);
 std::string FormatComparison(const Comparison& c);

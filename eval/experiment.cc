@@ -15,24 +15,24 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 plants::PlantModel GrowPlant(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                             uint64_t seed) {
+                             const agronomy::DeleafingParams& deleafing, uint64_t seed) {
+  if (spec.species == "pepper") return plants::GrowPepper(spec.pepper, deleafing, seed);
   if (spec.species != "grapevine")
-    throw InputError("plant.species = '" + spec.species +
-                     "': only grapevine can be grown yet (the sweet pepper generator arrives with "
-                     "issue 4)");
+    throw InputError("plant.species = '" + spec.species + "': expected grapevine or pepper");
   return plants::GrowGrapevine(spec.grapevine, rules, seed, spec.cane_rules);
 }
 
 }  // namespace
 
 ScenePlants GrowScenePlants(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                            const sim::SceneParams& scene, uint64_t root_seed, int episode) {
+                            const agronomy::DeleafingParams& deleafing, const sim::SceneParams& scene,
+                            uint64_t root_seed, int episode) {
   ScenePlants out;
-  out.target = GrowPlant(spec, rules, DeriveSeed(root_seed, uint64_t(episode), "plant"));
+  out.target = GrowPlant(spec, rules, deleafing, DeriveSeed(root_seed, uint64_t(episode), "plant"));
   const std::vector<Vec3> offsets = sim::NeighbourOffsets(scene, out.target);
   for (size_t k = 0; k < offsets.size(); ++k)
     out.neighbours.push_back(plants::Translated(
-        GrowPlant(spec, rules,
+        GrowPlant(spec, rules, deleafing,
                   DeriveSeed(root_seed, uint64_t(episode), "neighbour_" + std::to_string(k))),
         offsets[k]));
   return out;
@@ -46,7 +46,7 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
   ep.plant_seed = DeriveSeed(config.seed, uint64_t(index), "plant");
 
   auto t0 = Clock::now();
-  const ScenePlants grown = GrowScenePlants(config.plant, config.rules, config.scene, config.seed, index);
+  const ScenePlants grown = GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed, index);
   const plants::PlantModel& plant = grown.target;
   ep.timing_s["grow"] = Seconds(t0);
   ep.regions = int(plant.regions.size());
@@ -54,8 +54,9 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
   t0 = Clock::now();
   const sim::Scene scene = sim::AssembleScene(config.scene, plant, grown.neighbours);
   const sim::EmbreeRenderer renderer(scene);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
+  const std::vector<Vec3> targets = config.trajectory.type == "file"
+                                        ? std::vector<Vec3>{}
+                                        : sim::TrajectoryTargets(config.trajectory, plant);
   const auto trajectory = sim::MakeTrajectory(config.trajectory, targets,
                                               Rng::Stream(config.seed, uint64_t(index), "trajectory"));
   Rng sensor_rng = Rng::Stream(config.seed, uint64_t(index), "sensors");
@@ -65,7 +66,7 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
 
   t0 = Clock::now();
   const pipeline::PipelineResult result =
-      pipeline::RunPipeline(dataset.sensors, config.pipeline, config.rules);
+      pipeline::RunPipeline(dataset.sensors, config.pipeline, config.rules, config.deleafing);
   ep.timing_s["pipeline"] = Seconds(t0);
   ep.fused_points = result.cloud.size();
   ep.instances = int(result.instances.size());

@@ -14,6 +14,8 @@
 #include "pipeline/pipeline.h"
 #include "plants/agronomy/spur_pruning.h"
 #include "plants/grapevine.h"
+#include "plants/pepper.h"
+#include "plants/agronomy/deleafing.h"
 #include "sim/camera.h"
 #include "sim/sensor_model.h"
 #include "sim/scene.h"
@@ -26,12 +28,14 @@ struct PlantSpec {
   plants::GrapevineParams grapevine;
   // The truth of cane_pruned vines; spur_cordon vines use the experiment's rules.
   agronomy::CanePruningParams cane_rules;
+  plants::PepperParams pepper;
 
   template <class A>
   void Visit(A& a) {
-    a("species", species, "plant species", Choices{"grapevine"});
+    a("species", species, "plant species", Choices{"grapevine", "pepper"});
     a("grapevine", grapevine, "grapevine generator");
     a("cane_rules", cane_rules, "gentle-pruning rules for the truth of cane_pruned vines");
+    a("pepper", pepper, "sweet pepper generator");
   }
 };
 
@@ -41,11 +45,15 @@ struct ExperimentConfig {
   int episodes = 3;
   PlantSpec plant;
   agronomy::SpurPruningParams rules;  // shared by the ground truth and the pipeline
+  agronomy::DeleafingParams deleafing;  // pepper: the same, for leaf pruning
   sim::SceneParams scene;
   sim::SensorParams sensors;  // camera (with depth model), segmentation, pose: top-level keys
   sim::TrajectoryParams trajectory;
   pipeline::PipelineParams pipeline;
   EvalParams eval;
+  // A second run of the same episodes to measure this one against
+  // (eval/reference.h): none | ideal_sensors.
+  std::string reference = "none";
 
   template <class A>
   void Visit(A& a) {
@@ -54,11 +62,16 @@ struct ExperimentConfig {
     a("episodes", episodes, "number of episodes (one plant each)", Range{1, 100000});
     a("plant", plant, "plant generator");
     a("rules", rules, "pruning rules, for the ground truth and the pipeline alike");
+    a("deleafing", deleafing, "pepper leaf-pruning rules, for the ground truth and the pipeline alike");
     a("scene", scene, "scene assembly");
     sensors.Visit(a);
     a("trajectory", trajectory, "scan trajectory");
     a("pipeline", pipeline, "perception and pruning pipeline");
     a("eval", eval, "scoring");
+    a("reference", reference,
+      "also run the same episodes with ideal sensors (same camera geometry, ideal depth, "
+      "perfect segmentation, true poses) and report the metrics' deltas",
+      Choices{"none", "ideal_sensors"});
   }
 };
 
@@ -70,9 +83,12 @@ struct ScenePlants {
 
 // Grows the target from the stream (root_seed, episode, "plant") and each
 // neighbour from (root_seed, episode, "neighbour_K"), so a rendered scene
-// holds the plants of the experiment episode with the same seed.
+// holds the plants of the experiment episode with the same seed. The truth
+// cuts follow `rules` (spur-pruned vines), spec.cane_rules (cane-pruned
+// vines) or `deleafing` (pepper).
 ScenePlants GrowScenePlants(const PlantSpec& spec, const agronomy::SpurPruningParams& rules,
-                            const sim::SceneParams& scene, uint64_t root_seed, int episode);
+                            const agronomy::DeleafingParams& deleafing, const sim::SceneParams& scene,
+                            uint64_t root_seed, int episode);
 
 struct EpisodeResult {
   int index = 0;

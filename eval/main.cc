@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,9 +20,11 @@
 #include "eval/experiment.h"
 #include "eval/metrics.h"
 #include "eval/pipeline_command.h"
+#include "eval/reference.h"
 #include "eval/render_command.h"
 #include "eval/report.h"
 #include "plants/grapevine.h"
+#include "plants/pepper.h"
 #include "plants/plant_model.h"
 #include "plants/preview.h"
 
@@ -47,6 +50,23 @@ void SplitArgs(const std::vector<std::string>& args, std::string* file,
                        "'; overrides take the form key=value)");
     }
   }
+}
+
+// One line per finished episode. `label` names the run the episode belongs
+// to when a reference run follows ("run", "ideal_sensors"); empty otherwise.
+ProgressFn PrintProgress(const std::string& label) {
+  return [label](int done, int total, const EpisodeResult& e) {
+    char line[320];
+    std::snprintf(line, sizeof(line),
+                  "  [%s%d/%d] episode %d (plant seed %llu): %d regions, %d frames, %zu points, "
+                  "%d/%d true cuts found, %d proposed  (%.1f s)\n",
+                  label.empty() ? "" : (label + " ").c_str(), done, total, e.index,
+                  static_cast<unsigned long long>(e.plant_seed), e.regions, e.frames,
+                  e.fused_points, e.score.headline_matches, e.score.truth_cuts, e.score.pred_cuts,
+                  e.timing_s.at("grow") + e.timing_s.at("render") + e.timing_s.at("pipeline") +
+                      e.timing_s.at("eval"));
+    std::cerr << line << std::flush;
+  };
 }
 
 std::string UtcStamp() {
@@ -78,24 +98,23 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   std::cerr << "prunebench: experiment '" << config.name << "' from " << file << ", " << config.episodes
             << " episode(s), seed " << config.seed << "\n";
   const auto t0 = std::chrono::steady_clock::now();
-  const ExperimentResult result = RunExperiment(config, staging / "figures", [&](int done, int total, const EpisodeResult& e) {
-      char line[256];
-      std::snprintf(line, sizeof(line),
-                    "  [%d/%d] episode %d (plant seed %llu): %d regions, %d frames, %zu points, "
-                    "%d/%d true cuts found, %d proposed  (%.1f s)\n",
-                    done, total, e.index, static_cast<unsigned long long>(e.plant_seed), e.regions,
-                    e.frames, e.fused_points, e.score.headline_matches, e.score.truth_cuts,
-                    e.score.pred_cuts,
-                    e.timing_s.at("grow") + e.timing_s.at("render") + e.timing_s.at("pipeline") +
-                        e.timing_s.at("eval"));
-      std::cerr << line << std::flush;
-    });
-  WriteRunFiles(staging, config, result, resolved);
+  const bool with_reference = config.reference != "none";
+  const ExperimentResult result =
+      RunExperiment(config, staging / "figures", PrintProgress(with_reference ? "run" : ""));
+  std::optional<ReferenceResult> reference;
+  if (with_reference) {
+    std::cerr << "prunebench: reference '" << config.reference << "': the same episodes again\n";
+    reference = RunReference(config, result, staging / "figures" / config.reference,
+                             PrintProgress(config.reference));
+  }
+  WriteRunFiles(staging, config, result, resolved, reference ? &*reference : nullptr);
   staged.Publish();
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\n" << HeadlineTable(result.metrics);
-  std::printf("\n%d episodes in %.1f s; results in %s\n", int(result.episodes.size()), total_s,
+  if (reference) std::cout << ReferenceDeltaLine(result.metrics, *reference);
+  std::printf("\n%d episodes%s in %.1f s; results in %s\n", int(result.episodes.size()),
+              reference && !reference->same_as_run ? " (and their reference run)" : "", total_s,
               dir.string().c_str());
   return 0;
 }
@@ -117,25 +136,43 @@ struct GrowConfig {
   void Validate() const { vine.Validate(); }
 };
 
+// `grow pepper` parameters: the generator's keys at the top level
+// (`preset=NAME` first), the leaf-pruning rules of its cuts under `deleafing.`.
+struct PepperGrowConfig {
+  plants::PepperParams pepper;
+  agronomy::DeleafingParams deleafing;
+  template <class A>
+  void Visit(A& a) {
+    pepper.Visit(a);
+    a("deleafing", deleafing, "leaf-pruning rules for the ground-truth petiole cuts");
+  }
+  void ApplyPreset(const std::string& name) { pepper.ApplyPreset(name); }
+  void Validate() const { pepper.Validate(); }
+};
+
 int Grow(const std::string& species, uint64_t seed, const std::vector<std::string>& args,
          const std::string& out) {
-  if (species == "pepper")
-    throw InputError("grow pepper: the sweet pepper generator is not available yet (issue 4)");
-  if (species != "grapevine")
+  if (species != "grapevine" && species != "pepper")
     throw InputError("grow: unknown species '" + species + "', expected grapevine or pepper");
   std::string file;
   std::vector<std::string> overrides;
   SplitArgs(args, &file, &overrides, "a parameter file");
-  const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
+  plants::PlantModel plant;
+  if (species == "pepper") {
+    const PepperGrowConfig cfg = LoadConfig<PepperGrowConfig>(file, overrides);
+    plant = plants::GrowPepper(cfg.pepper, cfg.deleafing, seed);
+  } else {
+    const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
+    plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed, cfg.cane_rules);
+  }
   StagedDir staged(out);  // removed again unless published
-  const plants::PlantModel plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed, cfg.cane_rules);
   const fs::path& staging = staged.path();
   WriteFileAtomic(staging / "plant.json", DumpJson(plants::PlantToJson(plant)));
   plants::WritePlantPly(staging / "plant.ply", plant);
   plants::WritePlantObj(staging / "plant.obj", plant);
   plants::WritePreviewPng(staging / "preview.png", plant);
   staged.Publish();
-  std::printf("grapevine seed %llu: %zu organs, %zu pruning regions, %zu cuts -> %s\n",
+  std::printf("%s seed %llu: %zu organs, %zu pruning regions, %zu cuts -> %s\n", species.c_str(),
               static_cast<unsigned long long>(seed), plant.organs.size(), plant.regions.size(),
               plant.cuts.size(), out.c_str());
   return 0;

@@ -77,7 +77,22 @@ CutScore ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::
             InsideValidInterval(truth.organs[t.organ], t, p.position,
                                 params.interval_tolerance_mm * 1e-3))
           ++score.in_interval;
+        score.lowest_found += t.lowest;
       }
+    }
+  }
+  // The lowest petiole: the truth flags at most one cut, the pipeline too.
+  const auto true_lowest = std::find_if(truth.cuts.begin(), truth.cuts.end(),
+                                        [](const agronomy::Cut& c) { return c.lowest; });
+  if (true_lowest != truth.cuts.end()) {
+    score.lowest_truth = 1;
+    score.lowest_found = std::min(score.lowest_found, 1);
+    const auto pred_lowest =
+        std::find_if(pred.begin(), pred.end(), [](const agronomy::Cut& c) { return c.lowest; });
+    if (pred_lowest != pred.end()) {
+      const double d_mm = (pred_lowest->position - true_lowest->position).norm() * 1e3;
+      score.lowest_error_mm.push_back(d_mm);
+      score.lowest_identified = d_mm <= params.headline_gate_mm;
     }
   }
   return score;
@@ -96,6 +111,11 @@ CutScore Combine(const std::vector<CutScore>& scores) {
     total.headline_matches += s.headline_matches;
     total.type_correct += s.type_correct;
     total.in_interval += s.in_interval;
+    total.lowest_truth += s.lowest_truth;
+    total.lowest_found += s.lowest_found;
+    total.lowest_identified += s.lowest_identified;
+    total.lowest_error_mm.insert(total.lowest_error_mm.end(), s.lowest_error_mm.begin(),
+                                 s.lowest_error_mm.end());
   }
   return total;
 }
@@ -126,6 +146,12 @@ Metrics ComputeMetrics(const CutScore& s, const EvalParams& params) {
   m["cut_in_interval_rate"] = Ratio(s.in_interval, s.headline_matches, kNaN);
   m["truth_cuts"] = s.truth_cuts;
   m["proposed_cuts"] = s.pred_cuts;
+  // Only where the truth has a lowest petiole, so grapevine summaries keep their keys.
+  if (s.lowest_truth > 0) {
+    m["lowest_cut_found_rate"] = Ratio(s.lowest_found, s.lowest_truth, kNaN);
+    m["lowest_cut_identified_rate"] = Ratio(s.lowest_identified, s.lowest_truth, kNaN);
+    m["lowest_cut_error_mm_median"] = Quantile(s.lowest_error_mm, 0.5);
+  }
   return m;
 }
 
@@ -148,6 +174,12 @@ std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalPar
            FormatNumber(params.interval_tolerance_mm) + " mm of the surface)"},
       {"truth_cuts", "number of ground-truth cuts"},
       {"proposed_cuts", "number of proposed cuts"},
+      {"lowest_cut_found_rate",
+       "pepper: share of episodes whose true lowest-petiole cut is matched by a proposed cut at " + g},
+      {"lowest_cut_identified_rate",
+       "pepper: share of episodes whose proposed lowest-petiole cut lies within " + g + " of the true one"},
+      {"lowest_cut_error_mm_median",
+       "pepper: median distance (mm) from the proposed to the true lowest-petiole cut, where both exist"},
   };
 }
 

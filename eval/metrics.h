@@ -37,6 +37,12 @@ struct CutScore {
   int headline_matches = 0;  // matches at the headline gate
   int type_correct = 0;      // of those, same cut type
   int in_interval = 0;       // of those, proposed point inside the true valid interval
+  // Pepper: the cut of the lowest petiole (the pepper paper's task), in
+  // episodes whose truth flags one.
+  int lowest_truth = 0;       // episodes with a true lowest cut
+  int lowest_found = 0;       // ... matched by some proposed cut at the headline gate
+  int lowest_identified = 0;  // ... whose proposed lowest cut lies within the headline gate of it
+  std::vector<double> lowest_error_mm;  // distance from the proposed to the true lowest cut
 };
 
 // Scores proposed cuts against the plant's ground-truth cuts.

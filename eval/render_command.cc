@@ -74,7 +74,8 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
 
   StagedDir staged(out);
   const ScenePlants plants =
-      GrowScenePlants(config.plant, config.rules, config.scene, config.seed, /*episode=*/0);
+      GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed,
+                      /*episode=*/0);
   const sim::Scene scene = sim::AssembleScene(config.scene, plants.target, plants.neighbours);
   const sim::EmbreeRenderer renderer(scene);
   const std::vector<Vec3> targets = config.trajectory.type == "file"

@@ -12,6 +12,7 @@
 //                 experiment with the same seed does
 //   plant         species and generator parameters (as in experiments)
 //   rules         pruning rules for the ground-truth cuts
+//   deleafing     pepper leaf-pruning rules for the ground-truth cuts
 //   scene         ground, trellis, neighbours (sim::SceneParams)
 //   camera        camera preset and overrides (sim::CameraParams)
 //   segmentation  segmentation output model (sim::SegmentationParams)
@@ -42,6 +43,7 @@ struct RenderConfig {
   uint64_t seed = 1;
   PlantSpec plant;
   agronomy::SpurPruningParams rules;
+  agronomy::DeleafingParams deleafing;
   sim::SceneParams scene;
   sim::SensorParams sensors;  // camera, segmentation and pose, at the top level
   sim::TrajectoryParams trajectory;
@@ -52,6 +54,7 @@ struct RenderConfig {
     a("seed", seed, "root seed of the plants, the sensor noise and the hand shake");
     a("plant", plant, "plant generator");
     a("rules", rules, "pruning rules for the ground-truth cuts");
+    a("deleafing", deleafing, "pepper leaf-pruning rules for the ground-truth cuts");
     a("scene", scene, "scene assembly: ground, trellis, neighbours");
     sensors.Visit(a);
     a("trajectory", trajectory, "scan trajectory");

@@ -1,5 +1,6 @@
 #include "eval/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -28,12 +29,44 @@ double Get(const Metrics& m, const std::string& key) {
   return it == m.end() ? std::nan("") : it->second;
 }
 
+// Digits a metric is printed with: counts whole, errors in mm to 0.01.
+int DigitsOf(const std::string& key) {
+  if (key == "truth_cuts" || key == "proposed_cuts") return 0;
+  return key.find("_mm") != std::string::npos ? 2 : 3;
+}
+
+// A delta with its sign, so that a rise reads apart from a fall.
+std::string SignedCell(double v, int digits) {
+  if (std::isnan(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%+.*f", digits, v);
+  return buf;
+}
+
+// "ideal_sensors" -> "ideal sensors", for tables and the terminal.
+std::string KindTitle(std::string kind) {
+  for (char& c : kind)
+    if (c == '_') c = ' ';
+  return kind;
+}
+
+// The metrics block's keys, headline metrics first.
+std::vector<std::string> TableOrder(const Metrics& m) {
+  std::vector<std::string> keys;
+  for (const char* key : kHeadline)
+    if (m.count(key)) keys.push_back(key);
+  for (const auto& [k, v] : m)
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  return keys;
+}
+
 }  // namespace
 
 std::string GitRevision() { return PB_GIT_REV; }
 std::string VersionString() { return std::string("prunebench ") + PB_VERSION + " (git " + PB_GIT_REV + ")"; }
 
-Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result) {
+Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
+                 const ReferenceResult* reference) {
   Json j;
   j["schema"] = kSummarySchema;
   j["experiment"] = config.name;
@@ -46,6 +79,20 @@ Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result)
   Json timing = Json::object();
   for (const auto& [k, v] : result.timing_s) timing[k] = std::round(v * 1e4) / 1e4;
   j["timing_s"] = timing;
+  if (reference) {
+    // Additive: the fields above keep their DESIGN.md meaning. Both blocks
+    // carry exactly the keys of "metrics".
+    const Metrics delta = MetricDeltas(result.metrics, reference->result.metrics);
+    Json ref = Json::object();
+    ref["kind"] = reference->kind;
+    ref["metrics"] = Json::object();
+    ref["delta"] = Json::object();
+    for (const auto& [k, v] : result.metrics) {
+      ref["metrics"][k] = Get(reference->result.metrics, k);
+      ref["delta"][k] = delta.at(k);
+    }
+    j["reference"] = ref;
+  }
   return j;
 }
 
@@ -92,7 +139,19 @@ std::string HeadlineTable(const Metrics& m) {
   return os.str();
 }
 
-std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result) {
+std::string ReferenceDeltaLine(const Metrics& metrics, const ReferenceResult& reference) {
+  const std::string title = KindTitle(reference.kind);
+  if (reference.same_as_run)
+    return "  vs " + title + ": the sensors are already ideal, the run is its own reference\n";
+  const Metrics delta = MetricDeltas(metrics, reference.result.metrics);
+  std::string line = "  delta vs " + title + ":";
+  for (const char* key : {"cut_precision", "cut_recall", "cut_f1", "cut_error_mm_median"})
+    line += std::string("  ") + key + " " + SignedCell(Get(delta, key), DigitsOf(key));
+  return line + "\n";
+}
+
+std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result,
+                           const ReferenceResult* reference) {
   std::ostringstream os;
   os << "# prunebench run: " << config.name << "\n\n";
   os << "- " << VersionString() << "\n- root seed " << config.seed << ", " << result.episodes.size()
@@ -102,6 +161,25 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
      << config.trajectory.type << "\n- resolved configuration: `config.resolved.yaml`\n\n";
   os << "## Headline metrics\n\n| metric | value |\n|---|---|\n";
   for (const char* key : kHeadline) os << "| " << key << " | " << Cell(Get(result.metrics, key), 3) << " |\n";
+  if (reference) {
+    const std::string title = KindTitle(reference->kind);
+    const Metrics& ref = reference->result.metrics;
+    const Metrics delta = MetricDeltas(result.metrics, ref);
+    os << "\n## This run and " << title << "\n\n"
+       << "The same episodes (plants, seeds, trajectory poses) run again with ideal sensors: "
+          "the camera geometry of this run ("
+       << config.sensors.camera.preset << ", " << config.sensors.camera.width << "x"
+       << config.sensors.camera.height
+       << ") with the ideal depth model, perfect segmentation and true poses. Delta = this run - "
+       << title << ".";
+    if (reference->same_as_run) os << " This run's sensors are already ideal: it is its own reference.";
+    os << "\n\n| metric | this run | " << title << " | delta |\n|---|---|---|---|\n";
+    for (const std::string& key : TableOrder(result.metrics)) {
+      const int digits = DigitsOf(key);
+      os << "| " << key << " | " << Cell(Get(result.metrics, key), digits) << " | "
+         << Cell(Get(ref, key), digits) << " | " << SignedCell(Get(delta, key), digits) << " |\n";
+    }
+  }
   os << "\n## Cut detection by gate\n\n| gate | precision | recall | F1 |\n|---|---|---|---|\n";
   for (double g : config.eval.gates_mm) {
     const std::string suffix = GateSuffix(g);
@@ -127,12 +205,13 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
 }
 
 void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& config,
-                   const ExperimentResult& result, const std::string& resolved_yaml) {
+                   const ExperimentResult& result, const std::string& resolved_yaml,
+                   const ReferenceResult* reference) {
   WriteFileAtomic(dir / "config.resolved.yaml", resolved_yaml);
-  WriteFileAtomic(dir / "summary.json", DumpJson(SummaryJson(config, result)));
+  WriteFileAtomic(dir / "summary.json", DumpJson(SummaryJson(config, result, reference)));
   WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(result));
   WriteFileAtomic(dir / "timings.csv", TimingsCsv(result));
-  WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result));
+  WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result, reference));
 }
 
 }  // namespace pb::eval

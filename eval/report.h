@@ -8,21 +8,29 @@
 
 #include "core/file_io.h"
 #include "eval/experiment.h"
+#include "eval/reference.h"
 
 namespace pb::eval {
 
 inline constexpr const char* kSummarySchema = "prunebench.summary/1";
 
-Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result);
+// With `reference`, summary.json gains the "reference" block and report.md
+// the table of this run next to the reference (eval/reference.h).
+Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
+                 const ReferenceResult* reference = nullptr);
 std::string EpisodesCsv(const ExperimentResult& result);
 std::string TimingsCsv(const ExperimentResult& result);
-std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result);
+std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result,
+                           const ReferenceResult* reference = nullptr);
 // A short table of the headline metrics for the terminal.
 std::string HeadlineTable(const Metrics& metrics);
+// One terminal line: the headline metrics' deltas to the reference.
+std::string ReferenceDeltaLine(const Metrics& metrics, const ReferenceResult& reference);
 
 // Writes all files into `dir` (which must exist).
 void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& config,
-                   const ExperimentResult& result, const std::string& resolved_yaml);
+                   const ExperimentResult& result, const std::string& resolved_yaml,
+                   const ReferenceResult* reference = nullptr);
 
 // Version and git revision of this binary.
 std::string VersionString();

@@ -44,6 +44,17 @@ void DrawPlant(cv::Mat& img, const Layout& L, const plants::PlantModel& plant, d
   for (int view = 0; view < 2; ++view) {
     for (const auto& organ : plant.organs) {
       const cv::Scalar colour = Bgr(ClassColor(organ.cls), fade);
+      if (!organ.mesh.empty()) {  // leaf blades and fruit
+        for (const auto& t : organ.mesh.triangles) {
+          cv::Point tri[3];
+          for (int k = 0; k < 3; ++k) {
+            const cv::Point2f q = L.Project(organ.mesh.vertices[size_t(t[k])], view);
+            tri[k] = cv::Point(int(std::lround(q.x * 16)), int(std::lround(q.y * 16)));
+          }
+          cv::fillConvexPoly(img, tri, 3, colour, cv::LINE_AA, 4);
+        }
+        continue;
+      }
       if (organ.skeleton.empty()) {
         const int r = std::max(1, int(std::lround(organ.radius * L.scale)));
         cv::circle(img, L.Project(organ.position, view), r, colour, cv::FILLED, cv::LINE_AA);
@@ -93,6 +104,7 @@ void WriteTrajectoryPreview(const std::filesystem::path& path, const std::string
   for (const auto& o : target.organs) {
     if (o.skeleton.empty()) grow(o.position);
     for (const auto& q : o.skeleton) grow(q.head<3>());
+    for (const Vec3& v : o.mesh.vertices) grow(v);
   }
   for (const Vec3& t : targets) grow(t);
   for (const auto& p : poses) grow(p.X_WC.translation());

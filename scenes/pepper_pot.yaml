@@ -6,11 +6,9 @@
 #   prunebench render scenes/pepper_pot.yaml --out DIR [--preview]
 #   prunebench render scenes/pepper_pot.yaml --trajectory pepper_up trajectory.start_position=3 --out DIR
 #
-# NOTE: the sweet pepper generator does not exist yet (issue 4). Until it
-# does, `plant.species: pepper` is rejected (exit 2). The `pepper:` block
-# follows issue 4's plan (presets lab_potted and greenhouse, chosen with
-# `preset`); when the generator lands, check that PlantSpec names its block
-# `pepper` and that the pot comes with the plant (scene.trellis draws it).
+# The plant is a lab_potted sweet pepper (plants/pepper.h) in its pot with
+# soil (drawn with scene.trellis); the truth cuts are every petiole's
+# (deleafing.policy: all), the lowest flagged.
 name: pepper_pot
 seed: 1
 plant:

@@ -86,9 +86,65 @@ void AddPlant(const plants::PlantModel& plant, bool target, Scene* scene) {
         bud.radius = float(plants::kBudRadiusScale * organ.radius);
         scene->spheres.push_back(bud);
       }
+    } else if (!organ.mesh.empty()) {
+      // Leaf blades and fruit.
+      Mesh m;
+      m.vertices.reserve(organ.mesh.vertices.size());
+      for (const Vec3& v : organ.mesh.vertices) m.vertices.push_back(v.cast<float>());
+      m.triangles = organ.mesh.triangles;
+      m.cls = ToId(organ.cls);
+      m.instance = target ? InstanceOf(organ.id) : 0;
+      scene->meshes.push_back(std::move(m));
+    } else if (organ.cls != SemanticClass::kNode && organ.radius > 0.0) {
+      // Other point organs: pepper flower buds.
+      Sphere s;
+      s.center = organ.position.cast<float>();
+      s.radius = float(organ.radius);
+      s.cls = ToId(organ.cls);
+      s.instance = target ? InstanceOf(organ.id) : 0;
+      scene->spheres.push_back(s);
     }
-    // Other organs (pepper leaf and fruit surfaces) have no representation yet.
   }
+}
+
+// A plant pot with soil: the outer wall (a frustum) and its bottom, a rim
+// of the wall's thickness, the inner wall, and the soil surface (class
+// ground) `soil_depth` below the rim.
+void AddPot(const plants::Pot& pot, Scene* scene) {
+  Mesh m;
+  m.cls = ToId(SemanticClass::kPot);
+  const double r_top = 0.5 * pot.top_diameter, r_bottom = 0.5 * pot.bottom_diameter;
+  const double r_in = std::max(0.5 * r_top, r_top - pot.wall);
+  const double soil_z = pot.height - pot.soil_depth;
+  // Radius of the inner wall at height z (parallel to the outer wall).
+  auto inner = [&](double z) { return r_in - (r_top - r_bottom) * (pot.height - z) / pot.height; };
+  const double rings[4][2] = {{r_bottom, 0.0}, {r_top, pot.height}, {r_in, pot.height}, {inner(soil_z), soil_z}};
+  for (const auto& ring : rings)
+    for (int k = 0; k < kPotSides; ++k) {
+      const double a = 2 * std::numbers::pi * k / kPotSides;
+      m.vertices.push_back((pot.base + Vec3(ring[0] * std::cos(a), ring[0] * std::sin(a), ring[1])).cast<float>());
+    }
+  const int bottom = int(m.vertices.size());
+  m.vertices.push_back(pot.base.cast<float>());
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < kPotSides; ++k) {
+      const int k1 = (k + 1) % kPotSides, a = r * kPotSides, b = (r + 1) * kPotSides;
+      m.triangles.emplace_back(a + k, a + k1, b + k1);
+      m.triangles.emplace_back(a + k, b + k1, b + k);
+    }
+  for (int k = 0; k < kPotSides; ++k) m.triangles.emplace_back(bottom, (k + 1) % kPotSides, k);
+  scene->meshes.push_back(std::move(m));
+
+  Mesh soil;
+  soil.cls = ToId(SemanticClass::kGround);
+  const double r_soil = inner(soil_z);
+  soil.vertices.push_back((pot.base + Vec3(0, 0, soil_z)).cast<float>());
+  for (int k = 0; k < kPotSides; ++k) {
+    const double a = 2 * std::numbers::pi * k / kPotSides;
+    soil.vertices.push_back((pot.base + Vec3(r_soil * std::cos(a), r_soil * std::sin(a), soil_z)).cast<float>());
+  }
+  for (int k = 0; k < kPotSides; ++k) soil.triangles.emplace_back(0, 1 + k, 1 + (k + 1) % kPotSides);
+  scene->meshes.push_back(std::move(soil));
 }
 
 // A closed cylinder standing on the ground (a pot).
@@ -195,6 +251,13 @@ Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant,
       pot(plant);
       for (const auto& n : neighbours) pot(n);
     }
+  }
+  if (params.trellis) {
+    // A potted plant's own pot (the trellis switch covers the plant's
+    // surroundings: trellis, posts and pots).
+    if (plant.pot) AddPot(*plant.pot, &scene);
+    for (const auto& n : neighbours)
+      if (n.pot) AddPot(*n.pot, &scene);
   }
   if (params.ground) scene.meshes.push_back(GroundPlane(params.ground_size, centre));
   return scene;

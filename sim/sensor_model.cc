@@ -4,6 +4,15 @@
 
 namespace pb::sim {
 
+SensorParams IdealSensors(const SensorParams& sensors) {
+  SensorParams ideal = sensors;
+  // The depth range stays: the renderer clips to it, and it is geometry, not noise.
+  ideal.camera.depth = DepthNoiseParams{};
+  ideal.segmentation = SegmentationParams::FromPreset("perfect");
+  ideal.pose = PoseNoiseParams::FromPreset("true");
+  return ideal;
+}
+
 Dataset RenderDataset(const EmbreeRenderer& renderer, const SensorParams& sensors,
                       const std::vector<TimedPose>& trajectory, Rng& rng) {
   const CameraIntrinsics camera = sensors.camera.Intrinsics();

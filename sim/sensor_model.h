@@ -31,6 +31,12 @@ struct SensorParams {
   }
 };
 
+// The ideal twin of `sensors`: the same camera geometry (preset name,
+// resolution, field of view, depth range, so the same pixels see the same
+// surfaces) with the ideal depth model, perfect segmentation and true poses.
+// Running an episode with it instead shows what the sensor errors cost.
+SensorParams IdealSensors(const SensorParams& sensors);
+
 // Renders every pose and applies the sensor models: noisy depth, predicted
 // segmentation and confidence, reported poses; the true labels and poses are
 // kept for evaluation. Depth, segmentation and poses draw from their own

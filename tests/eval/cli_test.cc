@@ -158,3 +158,40 @@ TEST_F(Cli, GrowPresetsWritePreviewAndBadPresetsExit2) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, GrowPepperWritesItsFilesDeterministicallyAndValidates) {
+  const Result a = RunCli("grow pepper --seed 3 preset=greenhouse --out " + Out("pa"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  ASSERT_EQ(RunCli("grow pepper --seed 3 preset=greenhouse --out " + Out("pb")).code, 0);
+  ASSERT_EQ(RunCli("grow pepper --seed 4 preset=greenhouse --out " + Out("pc")).code, 0);
+  for (const char* f : {"plant.json", "plant.ply", "plant.obj", "preview.png"})
+    EXPECT_TRUE(fs::exists(Out("pa") + "/" + f)) << f;
+  const std::string json = pb::ReadTextFile(Out("pa") + "/plant.json");
+  EXPECT_EQ(json, pb::ReadTextFile(Out("pb") + "/plant.json"));
+  EXPECT_NE(json, pb::ReadTextFile(Out("pc") + "/plant.json"));
+  const pb::Json plant = pb::ParseJson(json, "plant.json");
+  EXPECT_EQ(plant["species"], "pepper");
+  EXPECT_EQ(plant["params"]["pepper"]["preset"], "greenhouse");
+  EXPECT_EQ(plant["params"]["deleafing"]["policy"], "all");
+  EXPECT_TRUE(plant.contains("pot"));
+  // Rules and generator keys from the command line land in plant.json.
+  const Result k = RunCli("grow pepper --seed 3 deleafing.policy=lowest_k deleafing.k=2 leaf_aspect=0.5 --out " +
+                          Out("pk"));
+  ASSERT_EQ(k.code, 0) << k.output;
+  const pb::Json two = pb::ReadJsonFile(Out("pk") + "/plant.json");
+  EXPECT_EQ(two["cuts"].size(), 2u);
+  EXPECT_EQ(two["params"]["pepper"]["leaf_aspect"], 0.5);
+  // Invalid parameters exit 2 naming the parameter, and write nothing.
+  for (const std::string bad : {"leaf_length_min=0.5", "leaf_length_min=0.2 leaf_length_max=0.1",
+                                "preset=jungle", "deleafing.policy=most", "growth_stage=2"}) {
+    const std::string key = bad.substr(0, bad.find('='));
+    const Result r = RunCli("grow pepper --seed 3 " + bad + " --out " + Out("bad"));
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << bad << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(Out("bad"))) << bad;
+  }
+}
+
+}  // namespace

@@ -36,5 +36,19 @@ TEST(EndToEnd, SameSeedSameBytesOtherSeedOtherPlants) {
   EXPECT_NE(EpisodesCsv(a), EpisodesCsv(c));
 }
 
+// Issue 4's acceptance: the pepper paper's task with ideal sensors. The
+// lowest petiole's proposed cut lies within 10 mm of the true one in at
+// least 90 % of the episodes (10 plants here; the experiment file runs 20).
+TEST(EndToEnd, PepperLabFindsTheLowestPetiole) {
+  const ExperimentConfig config = LoadConfig<ExperimentConfig>(
+      std::string(PB_SOURCE_DIR) + "/scenes/experiments/pepper_lab.yaml", {"episodes=10"});
+  const ExperimentResult r = RunExperiment(config, "", nullptr);
+  const Metrics& m = r.metrics;
+  EXPECT_GE(m.at("lowest_cut_identified_rate"), 0.9);
+  EXPECT_GE(m.at("lowest_cut_found_rate"), 0.9);
+  EXPECT_EQ(m.at("truth_cuts"), 10);
+  for (const auto& e : r.episodes) EXPECT_EQ(e.score.truth_cuts, 1) << "lowest_k = 1: one true cut per plant";
+}
+
 }  // namespace
 }  // namespace pb::eval

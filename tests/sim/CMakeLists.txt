@@ -1,5 +1,6 @@
 pb_add_test(sim_test
   SOURCES camera_test.cc scene_test.cc renderer_test.cc trajectory_test.cc dataset_test.cc
+    pepper_scene_test.cc
   LIBS prunebench::sim)
 pb_add_test(sim_parity_test
   SOURCES parity_test.cc mujoco_test.cc

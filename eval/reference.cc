@@ -1,0 +1,48 @@
+#include "eval/reference.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "sim/sensor_model.h"
+
+namespace pb::eval {
+
+ExperimentConfig ReferenceConfig(const ExperimentConfig& config) {
+  // The config reader admits no other kind, and "none" has no reference run.
+  PB_CHECK(config.reference == "ideal_sensors",
+           "reference kind '" + config.reference + "' has no reference config");
+  ExperimentConfig ref = config;
+  ref.reference = "none";
+  ref.sensors = sim::IdealSensors(config.sensors);
+  return ref;
+}
+
+ReferenceResult RunReference(const ExperimentConfig& config, const ExperimentResult& run,
+                             const std::filesystem::path& figure_dir, const ProgressFn& progress) {
+  ReferenceResult out;
+  out.kind = config.reference;
+  const ExperimentConfig ref = ReferenceConfig(config);
+  ExperimentConfig self = config;
+  self.reference = "none";
+  // Equal resolved configs give equal results (determinism), so an already
+  // ideal run is its own reference and is not run twice.
+  if (ToYaml(ref) == ToYaml(self)) {
+    out.result = run;
+    out.same_as_run = true;
+    return out;
+  }
+  if (!figure_dir.empty()) std::filesystem::create_directories(figure_dir);
+  out.result = RunExperiment(ref, figure_dir, progress);
+  return out;
+}
+
+Metrics MetricDeltas(const Metrics& run, const Metrics& reference) {
+  Metrics delta;
+  for (const auto& [key, value] : run) {
+    const auto it = reference.find(key);
+    delta[key] = it == reference.end() ? std::nan("") : value - it->second;  // NaN stays NaN
+  }
+  return delta;
+}
+
+}  // namespace pb::eval

@@ -1,0 +1,32 @@
+# The grapevine paper's setting (VINUM, REFERENCE.md section 1): potted
+# spur-pruned vines, a RealSense D405 on a 7-DoF arm scanning each pruning
+# region with the 15 poses of its fig. 9 (diagonal right-up, yaw sweep,
+# pitch down, yaw sweep back, pitch up, back to the start) at its normal
+# working distance of 30 cm, poses from the arm's kinematics (encoder jitter
+# plus a hand-eye calibration error).
+# Segmentation: `moderate`. The paper reports no per-class IoU for its
+# 5-class network, and vid2cuts_ddrnet (IoU 0.23-0.61) is a network trained
+# on field video, far below what the paper's close-up model achieves on its
+# own vines; `moderate` (IoU 0.55-0.85 on the woody classes) stands for a
+# network tuned to the scene.
+# The paper traced most wrong cuts to depth error at this range breaking the
+# 7 mm thickness decision; the delta to the ideal-sensor reference shows how
+# much of the pipeline's score the D405, the network and the arm cost.
+name: vinum_scan15_d405
+seed: 1
+episodes: 4
+plant:
+  species: grapevine
+  grapevine:
+    preset: vinum_potted
+camera:
+  preset: realsense_d405
+segmentation:
+  preset: moderate
+pose:
+  preset: arm
+trajectory:
+  type: vinum_scan15
+  distance: 0.30
+  frame_rate: 1.0
+reference: ideal_sensors
