@@ -1,29 +1,145 @@
 #include "pipeline/backproject.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
+
+#include <Eigen/Dense>
 
 #include "core/error.h"
 
 namespace pb::pipeline {
+namespace {
 
-SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
-                               const BackprojectParams& params) {
+// Which class ids are plant organs, looked up once instead of per pixel.
+struct PlantTable {
+  bool plant[256];
+  PlantTable() {
+    for (int id = 0; id < 256; ++id) plant[id] = IsPlantClass(FromId(uint8_t(id)));
+  }
+};
+const PlantTable& Plant() {
+  static const PlantTable table;
+  return table;
+}
+
+void CheckSizes(const SensorFrame& frame) {
   const DepthImage& depth = frame.depth;
   const LabelImage& labels = frame.segmentation;
-  const ConfidenceImage& confidence = frame.confidence;
   if (labels.width != depth.width || labels.height != depth.height)
     throw InputError("segmentation image is " + std::to_string(labels.width) + "x" +
                      std::to_string(labels.height) + " but the depth image is " +
                      std::to_string(depth.width) + "x" + std::to_string(depth.height));
+  const ConfidenceImage& confidence = frame.confidence;
+  if (!confidence.empty() && (confidence.width != depth.width || confidence.height != depth.height))
+    throw InputError("confidence image size differs from the depth image");
+}
+
+}  // namespace
+
+DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params,
+                       DepthFilterStats* stats) {
+  CheckSizes(frame);
+  const DepthImage& depth = frame.depth;
+  const LabelImage& labels = frame.segmentation;
+  const bool* plant = Plant().plant;
+  const int w = depth.width, h = depth.height, R = params.filter_radius_px;
+  DepthFilterStats local;
+  DepthFilterStats& st = stats ? *stats : local;
+  st = {};
+
+  // Pass 1: each plant pixel's median over the valid pixels of its label in
+  // its window (NaN where the support is too small), and the residuals.
+  std::vector<float> median(size_t(w) * h, std::nanf(""));
+  std::vector<float> abs_residuals;
+  std::vector<float> window;
+  window.reserve(size_t(2 * R + 1) * (2 * R + 1));
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = depth.at(u, v);
+      const uint8_t c = labels.at(u, v);
+      if (!(z > 0.0f) || !plant[c]) continue;
+      window.clear();
+      for (int dv = -R; dv <= R; ++dv) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        for (int du = -R; du <= R; ++du) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w || labels.at(uu, vv) != c) continue;
+          const float zz = depth.at(uu, vv);
+          if (zz > 0.0f) window.push_back(zz);
+        }
+      }
+      if (int(window.size()) < params.filter_min_support) continue;
+      const auto mid = window.begin() + window.size() / 2;
+      std::nth_element(window.begin(), mid, window.end());
+      median[size_t(v) * w + u] = *mid;
+      abs_residuals.push_back(std::abs(z - *mid));
+    }
+  if (!abs_residuals.empty()) {
+    const auto mid = abs_residuals.begin() + abs_residuals.size() / 2;
+    std::nth_element(abs_residuals.begin(), mid, abs_residuals.end());
+    st.noise_m = 1.4826 * double(*mid);
+  }
+  if (st.noise_m < params.filter_min_noise) return depth;
+  st.filtered = true;
+
+  // Pass 2: drop the outliers, put the rest on their window's inlier plane.
+  const float gate = float(params.filter_gate_sigmas * st.noise_m);
+  DepthImage out = depth;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = depth.at(u, v);
+      const uint8_t c = labels.at(u, v);
+      if (!(z > 0.0f) || !plant[c]) continue;
+      const float m = median[size_t(v) * w + u];
+      if (std::isnan(m) || std::abs(z - m) > gate) {
+        out.at(u, v) = 0.0f;
+        ++st.dropped;
+        continue;
+      }
+      // Least squares z = a + b du + c dv over the inliers, in pixel
+      // offsets from the centre, so a is the depth at the centre.
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (int dv = -R; dv <= R; ++dv) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        for (int du = -R; du <= R; ++du) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w || labels.at(uu, vv) != c) continue;
+          const float zz = depth.at(uu, vv);
+          if (!(zz > 0.0f) || std::abs(zz - m) > gate) continue;
+          const Eigen::Vector3d row(1.0, du, dv);
+          A += row * row.transpose();
+          b += row * double(zz - m);
+          ++n;
+        }
+      }
+      // A window whose inliers lie on one line (a petiole one pixel wide)
+      // fixes no plane: its median stands in.
+      const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+      const Eigen::Vector3d x = ldlt.solve(b);
+      const bool ok = n >= 3 && ldlt.info() == Eigen::Success && ldlt.isPositive() &&
+                      std::abs(A.determinant()) > 1e-6 * std::pow(double(n), 3) && std::isfinite(x(0));
+      out.at(u, v) = ok ? m + float(x(0)) : m;
+    }
+  return out;
+}
+
+SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
+                               const BackprojectParams& params, bool filter) {
+  CheckSizes(frame);
+  const DepthImage filtered = filter ? FilterDepth(frame, params) : DepthImage{};
+  const DepthImage& depth = filter ? filtered : frame.depth;
+  const LabelImage& labels = frame.segmentation;
+  const ConfidenceImage& confidence = frame.confidence;
   // Without a confidence image every label counts as certain.
   const bool has_confidence = !confidence.empty();
-  if (has_confidence && (confidence.width != depth.width || confidence.height != depth.height))
-    throw InputError("confidence image size differs from the depth image");
   PB_CHECK(camera.fx > 0 && camera.fy > 0, "camera focal lengths must be positive");
-
-  // Which class ids are plant organs, looked up once instead of per pixel.
-  bool plant[256];
-  for (int id = 0; id < 256; ++id) plant[id] = IsPlantClass(FromId(uint8_t(id)));
+  const bool* plant = Plant().plant;
 
   const Eigen::Matrix3d R = frame.X_WC.linear();
   const Vec3 t = frame.X_WC.translation();

@@ -1,8 +1,13 @@
 // Back-projection of labelled depth into a world-frame semantic cloud (the
-// pepper paper's eq. 5 with the reported pose).
+// pepper paper's eq. 5 with the reported pose), optionally after a
+// label-aware depth filter that takes per-pixel noise and flying pixels out
+// of a noisy sensor's depth (FilterDepth).
 #pragma once
 
+#include <string>
+
 #include "core/config.h"
+#include "core/image.h"
 #include "core/semantic_cloud.h"
 #include "core/sensor_stream.h"
 
@@ -11,16 +16,65 @@ namespace pb::pipeline {
 struct BackprojectParams {
   double max_depth = 1.5;  // m; farther points are dropped (pepper paper)
   int stride = 1;          // use every stride-th pixel in u and v
+  // Label-aware depth filter (FilterDepth): "on", "off", or "auto", which
+  // is on where the pepper path runs (RunPipeline decides) and off on the
+  // grapevine path, whose baselined results predate the filter.
+  std::string depth_filter = "auto";
+  // Window radius (px). 2 (5x5) takes a ToF's 4 mm per-pixel noise to
+  // about 1 mm and still holds 10+ pixels of a 3 mm petiole at 0.4 m.
+  int filter_radius_px = 2;
+  // A pixel deviating from its window's median by more than this many
+  // times the frame's estimated noise is an outlier (a flying pixel).
+  double filter_gate_sigmas = 3.0;
+  // Frames whose estimated depth noise is below this are left as they are:
+  // exact or near-exact depth gains nothing from smoothing but its bias on
+  // curved organs.
+  double filter_min_noise = 0.0005;
+  // A pixel with fewer same-label, valid pixels in its window (itself
+  // included) is dropped when filtering: a speck of a label cannot be
+  // checked against its neighbours, and is mostly segmentation noise.
+  int filter_min_support = 6;
 
   template <class A>
   void Visit(A& a) {
     a("max_depth", max_depth, "drop points farther than this (m)", Range{0.05, 20.0});
     a("stride", stride, "pixel step in u and v", Range{1, 16});
+    a("depth_filter", depth_filter,
+      "label-aware depth filter: auto (on for the pepper path), on or off", Choices{"auto", "on", "off"});
+    a("filter_radius_px", filter_radius_px, "depth filter window radius (px)", Range{1, 8});
+    a("filter_gate_sigmas", filter_gate_sigmas,
+      "depth filter outlier gate, in estimated noise standard deviations", Range{1.0, 20.0});
+    a("filter_min_noise", filter_min_noise,
+      "depth filter: frames with less estimated noise are left unfiltered (m)", Range{0.0, 0.1});
+    a("filter_min_support", filter_min_support,
+      "depth filter: fewest same-label pixels in a pixel's window", Range{1, 289});
   }
 };
 
-// Points of plant classes only, in the world frame of the frame's reported pose.
+// What FilterDepth did to one frame.
+struct DepthFilterStats {
+  double noise_m = 0.0;  // estimated per-pixel depth noise (robust std)
+  bool filtered = false; // false: noise below filter_min_noise, depth unchanged
+  int dropped = 0;       // plant pixels whose depth was removed
+};
+
+// Label-aware depth filter of one frame's plant pixels (non-plant pixels
+// are not back-projected and are left alone). Each plant pixel is compared
+// with the median depth of the pixels of its label in its window; the
+// frame's noise is estimated from those residuals (1.4826 x their median
+// absolute value, robust to the flying pixels and mislabelled pixels it is
+// meant to find). If that noise reaches filter_min_noise, a pixel farther
+// than the gate from its median is dropped (a flying pixel between
+// foreground and background, or a pixel of a label bled onto another
+// surface), and each other pixel gets the depth at its centre of a plane
+// fitted to its window's inliers: a plane rather than the median, so that
+// sloping leaves and the sides of stems keep their slope.
+DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params,
+                       DepthFilterStats* stats = nullptr);
+
+// Points of plant classes only, in the world frame of the frame's reported
+// pose. With `filter` the depth is first passed through FilterDepth.
 SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
-                               const BackprojectParams& params);
+                               const BackprojectParams& params, bool filter = false);
 
 }  // namespace pb::pipeline

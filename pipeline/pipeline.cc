@@ -11,6 +11,20 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
+// Whether the depth filter runs (BackprojectParams::depth_filter). "auto"
+// turns it on for the pepper path: pipeline.crop pepper, or auto with the
+// first frame's labels choosing pepper (the fused cloud that decides the
+// crop later does not exist yet).
+bool FilterDepthFor(const SensorStream& stream, const PipelineParams& params) {
+  const std::string& mode = params.backproject.depth_filter;
+  if (mode != "auto") return mode == "on";
+  if (params.crop != "auto") return params.crop == "pepper";
+  for (const SensorFrame& frame : stream.frames)
+    if (!frame.depth.empty())
+      return ChooseCrop(BackprojectFrame(frame, stream.camera, params.backproject), "auto") == "pepper";
+  return false;
+}
+
 }  // namespace
 
 std::string ChooseCrop(const SemanticCloud& cloud, const std::string& crop) {
@@ -44,13 +58,14 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
                            const agronomy::DeleafingParams& deleafing) {
   PipelineResult result;
   double backproject_s = 0.0, fusion_s = 0.0;
+  const bool filter = FilterDepthFor(stream, params);
   VoxelFusion fusion(params.fusion);
   result.poses.reserve(stream.frames.size());
   for (const SensorFrame& frame : stream.frames) {
     result.poses.push_back(frame.X_WC);
     if (frame.depth.empty()) continue;
     auto t0 = Clock::now();
-    const SemanticCloud cloud = BackprojectFrame(frame, stream.camera, params.backproject);
+    const SemanticCloud cloud = BackprojectFrame(frame, stream.camera, params.backproject, filter);
     backproject_s += Seconds(t0);
     t0 = Clock::now();
     fusion.Add(cloud);

@@ -308,5 +308,38 @@ TEST(PepperPath, MislabelledStemPatchAndPetioleBase) {
   }
 }
 
+// The lowest petiole's cut with an L515-like sensor (REFERENCE.md section
+// 2: about 4.5 mm of range noise per pixel at 0.5 m, flying pixels on half
+// of the silhouette pixels) and a network that paints petiole blobs on the
+// leaves, from a robot's scan of the front (18 views): a fused cloud of
+// every noisy observation is a shell some 10 mm thick around stem and
+// petioles, which puts the stem 2.5 mm too thick and the cut off by more
+// than 5 mm; the pipeline's depth filter takes it back to the surfaces.
+TEST(PepperPath, LowestCutSurvivesToFDepthNoiseAndLabelBlobs) {
+  const testing::PepperPlant plant = testing::MakePepperPlant();
+  SensorStream stream = RenderPlant(plant.scene, {-40, -30, -20, -10, 0, 10, 20, 30, 40});
+  testing::SensorErrors errors;
+  errors.range_sigma = 0.0045;
+  errors.flying_pixel_prob = 0.5;
+  errors.label_blobs = 20;
+  for (SensorFrame& frame : stream.frames) {
+    testing::AddSensorErrors(stream.camera, errors, &frame);
+    ++errors.seed;
+  }
+  agronomy::DeleafingParams rules;
+  rules.policy = "lowest_k";
+  const PipelineResult result = RunPipeline(stream, PepperParamsFor("pepper"), {}, rules);
+  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(TrueGraph(plant), rules);
+  ASSERT_EQ(true_cuts.size(), 1u);
+  ASSERT_EQ(result.cuts.size(), 1u);
+  EXPECT_TRUE(result.cuts[0].lowest);
+  EXPECT_LT((result.cuts[0].position - true_cuts[0].position).norm(), 0.005);
+  // The stem keeps about its true thickness (the shell would add 5+ mm).
+  const GraphOrgan& stem = result.graph.organ(result.graph.organ(result.cuts[0].organ).parent);
+  std::vector<double> radii = plant.stem_radii[0];
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  EXPECT_NEAR(stem.diameter, 2 * radii[radii.size() / 2], 0.0015);
+}
+
 }  // namespace
 }  // namespace pb::pipeline

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 namespace pb::pipeline::testing {
 namespace {
@@ -347,6 +348,53 @@ SensorFrame RenderFrame(const Scene& scene, const CameraIntrinsics& camera, cons
     draw(disc.centre, disc.radius, ToId(disc.cls),
          [&](const Vec3& o, const Vec3& d) { return HitDisc(o, d, disc); });
   return frame;
+}
+
+void AddSensorErrors(const CameraIntrinsics& camera, const SensorErrors& errors, SensorFrame* frame) {
+  std::mt19937_64 gen(errors.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  DepthImage& depth = frame->depth;
+  const int w = depth.width, h = depth.height;
+
+  // Flying pixels, decided on the exact depth so that one does not seed the next.
+  const DepthImage exact = depth;
+  const auto behind = [&](int u, int v) {
+    const float z = exact.at(u, v);
+    return z > 0.0f ? double(z) : errors.background_depth;
+  };
+  for (int v = 1; v + 1 < h; ++v)
+    for (int u = 1; u + 1 < w; ++u) {
+      const double z = exact.at(u, v);
+      if (!(z > 0.0)) continue;
+      double far = z;
+      for (const auto& [du, dv] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}})
+        far = std::max(far, behind(u + du, v + dv));
+      if (far > 1.03 * z && uniform(gen) < errors.flying_pixel_prob)
+        depth.at(u, v) = float(z + uniform(gen) * (far - z));
+    }
+  // Range noise along the ray: depth changes by the range's change over the
+  // ray's length per unit depth.
+  if (errors.range_sigma > 0)
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        float& z = depth.at(u, v);
+        if (z > 0.0f) z += float(errors.range_sigma * normal(gen) / camera.Ray(u, v).norm());
+      }
+  // Label blobs where `blob_on` is seen.
+  const uint8_t on = ToId(errors.blob_on), to = ToId(errors.blob_class);
+  std::vector<std::pair<int, int>> candidates;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u)
+      if (frame->segmentation.at(u, v) == on) candidates.emplace_back(u, v);
+  const int r = errors.blob_radius_px;
+  for (int k = 0; k < errors.label_blobs && !candidates.empty(); ++k) {
+    const auto [cu, cv] = candidates[size_t(uniform(gen) * double(candidates.size())) % candidates.size()];
+    for (int v = std::max(0, cv - r); v <= std::min(h - 1, cv + r); ++v)
+      for (int u = std::max(0, cu - r); u <= std::min(w - 1, cu + r); ++u)
+        if ((u - cu) * (u - cu) + (v - cv) * (v - cv) <= r * r && frame->segmentation.at(u, v) == on)
+          frame->segmentation.at(u, v) = to;
+  }
 }
 
 }  // namespace pb::pipeline::testing

@@ -103,4 +103,22 @@ SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing);
 // confidence 255 everywhere.
 SensorFrame RenderFrame(const Scene& scene, const CameraIntrinsics& camera, const Pose& X_WC);
 
+// Errors of a real sensor and network put into a rendered frame, in the way
+// a ToF camera (REFERENCE.md section 2) and a segmentation network make
+// them. Same options and seed, same frame.
+struct SensorErrors {
+  double range_sigma = 0.0;        // m; Gaussian noise on the range along each pixel's ray
+  double flying_pixel_prob = 0.0;  // chance that a silhouette pixel mixes its depth with what is behind
+  double background_depth = 1.0;   // m; what is behind a silhouette where the frame has no depth
+  int label_blobs = 0;             // blobs of `blob_class` painted onto pixels of `blob_on`
+  int blob_radius_px = 3;
+  SemanticClass blob_class = SemanticClass::kPetiole;
+  SemanticClass blob_on = SemanticClass::kLeaf;
+  uint64_t seed = 1;
+};
+// Flying pixels first (on the exact depth: a pixel of a surface next to one
+// more than 3 % farther or to no depth takes a depth uniformly between the
+// two, keeping its label), then the range noise, then the label blobs.
+void AddSensorErrors(const CameraIntrinsics& camera, const SensorErrors& errors, SensorFrame* frame);
+
 }  // namespace pb::pipeline::testing
