@@ -112,7 +112,7 @@ double TubeClearance(const std::vector<Eigen::Vector4d>& a, const std::vector<Ei
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i + 1 < a.size(); ++i)
     for (size_t k = 0; k + 1 < b.size(); ++k) {
-      const double d = vine::SegmentDistance(a[i].head<3>(), a[i + 1].head<3>(), b[k].head<3>(), b[k + 1].head<3>()) -
+      const double d = SegmentDistance(a[i].head<3>(), a[i + 1].head<3>(), b[k].head<3>(), b[k + 1].head<3>()) -
                        std::max(a[i][3], a[i + 1][3]) - std::max(b[k][3], b[k + 1][3]);
       best = std::min(best, d);
     }

@@ -29,17 +29,32 @@ Vec3 ClosestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-// Least distance between segments [p0, p1] and [q0, q1].
-double SegmentSegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+struct Box {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -Vec3::Constant(std::numeric_limits<double>::infinity());
+  void Add(const Vec3& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // Distance between boxes (0 when they overlap).
+  double Gap(const Box& o) const {
+    const Vec3 d = (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(0.0);
+    return d.norm();
+  }
+};
+
+}  // namespace
+
+double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   double s = 0, t = 0;
-  if (a <= 1e-18 && e <= 1e-18) return r.norm();
-  if (a <= 1e-18) {
+  if (a < 1e-18 && e < 1e-18) return r.norm();
+  if (a < 1e-18) {
     t = std::clamp(f / e, 0.0, 1.0);
   } else {
     const double c = d1.dot(r);
-    if (e <= 1e-18) {
+    if (e < 1e-18) {
       s = std::clamp(-c / a, 0.0, 1.0);
     } else {
       const double b = d1.dot(d2), denom = a * e - b * b;
@@ -56,22 +71,6 @@ double SegmentSegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, co
   }
   return (p0 + s * d1 - (q0 + t * d2)).norm();
 }
-
-struct Box {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = -Vec3::Constant(std::numeric_limits<double>::infinity());
-  void Add(const Vec3& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  // Distance between boxes (0 when they overlap).
-  double Gap(const Box& o) const {
-    const Vec3 d = (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(0.0);
-    return d.norm();
-  }
-};
-
-}  // namespace
 
 double SurfaceMesh::Area() const {
   double area = 0;
@@ -94,9 +93,9 @@ double SegmentTriangleDistance(const Vec3& p0, const Vec3& p1, const Vec3& a, co
   // Otherwise the least distance is from an end of the segment to the face,
   // or between the segment and an edge.
   double d = std::min((ClosestOnTriangle(p0, a, b, c) - p0).norm(), (ClosestOnTriangle(p1, a, b, c) - p1).norm());
-  d = std::min(d, SegmentSegmentDistance(p0, p1, a, b));
-  d = std::min(d, SegmentSegmentDistance(p0, p1, b, c));
-  d = std::min(d, SegmentSegmentDistance(p0, p1, c, a));
+  d = std::min(d, SegmentDistance(p0, p1, a, b));
+  d = std::min(d, SegmentDistance(p0, p1, b, c));
+  d = std::min(d, SegmentDistance(p0, p1, c, a));
   return d;
 }
 

@@ -18,6 +18,9 @@ struct SurfaceMesh {
   double Area() const;
 };
 
+// Least distance between segments [p0, p1] and [q0, q1].
+double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
+
 // Least distance between segment [p0, p1] and triangle (a, b, c): zero when
 // they intersect.
 double SegmentTriangleDistance(const Vec3& p0, const Vec3& p1, const Vec3& a, const Vec3& b,

@@ -19,8 +19,6 @@ inline constexpr double kClearance = 0.002;       // m of air between wood and w
 inline constexpr double kWireContact = 0.001;     // m; a cane leaning on a wire stays this clear of it
 inline constexpr double kWireClearance = 0.0002;  // m; what the collision test demands of a cane at a wire
 
-// Distance between segments [p0, p1] and [q0, q1].
-double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1);
 // Unit vector with polar angle `lean` from +z and azimuth `azimuth` (from +x).
 Vec3 FromAngles(double lean, double azimuth);
 // A dense curve resampled at about `step` arc-length spacing, both ends kept.

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "organ_axis.h"
 
 namespace pb::plants {
 namespace {
@@ -21,17 +22,8 @@ namespace {
 constexpr int kSeeds = 200;
 constexpr double kPi = 3.14159265358979323846;
 
-Polyline Axis(const Organ& o) {
-  std::vector<Vec3> p;
-  for (const auto& q : o.skeleton) p.push_back(q.head<3>());
-  return Polyline(std::move(p));
-}
-
-std::vector<double> Radii(const Organ& o) {
-  std::vector<double> r;
-  for (const auto& q : o.skeleton) r.push_back(q[3]);
-  return r;
-}
+using testing::Axis;
+using testing::Radii;
 
 // Count nodes (basal buds excluded, unless `basal`) of a cane by arc length.
 std::vector<const Organ*> NodesOf(const PlantModel& plant, int cane, bool basal = false) {

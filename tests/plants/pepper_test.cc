@@ -15,23 +15,15 @@
 
 #include "core/error.h"
 #include "core/polyline.h"
+#include "organ_axis.h"
 
 namespace pb::plants {
 namespace {
 
 constexpr int kSeeds = 200;
 
-Polyline Axis(const Organ& o) {
-  std::vector<Vec3> p;
-  for (const auto& q : o.skeleton) p.push_back(q.head<3>());
-  return Polyline(std::move(p));
-}
-
-std::vector<double> Radii(const Organ& o) {
-  std::vector<double> r;
-  for (const auto& q : o.skeleton) r.push_back(q[3]);
-  return r;
-}
+using testing::Axis;
+using testing::Radii;
 
 PepperParams Preset(const std::string& name) {
   PepperParams p;
