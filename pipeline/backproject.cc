@@ -36,6 +36,23 @@ void CheckSizes(const SensorFrame& frame) {
     throw InputError("confidence image size differs from the depth image");
 }
 
+// Calls fn(du, dv, z) for each pixel with a valid depth and the label of
+// (u, v) in the (2R + 1)^2 window around it, row by row.
+template <class Fn>
+void ForEachSameLabel(const DepthImage& depth, const LabelImage& labels, int u, int v, int R, Fn&& fn) {
+  const uint8_t c = labels.at(u, v);
+  for (int dv = -R; dv <= R; ++dv) {
+    const int vv = v + dv;
+    if (vv < 0 || vv >= depth.height) continue;
+    for (int du = -R; du <= R; ++du) {
+      const int uu = u + du;
+      if (uu < 0 || uu >= depth.width || labels.at(uu, vv) != c) continue;
+      const float zz = depth.at(uu, vv);
+      if (zz > 0.0f) fn(du, dv, zz);
+    }
+  }
+}
+
 }  // namespace
 
 DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params,
@@ -61,16 +78,7 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
       const uint8_t c = labels.at(u, v);
       if (!(z > 0.0f) || !plant[c]) continue;
       window.clear();
-      for (int dv = -R; dv <= R; ++dv) {
-        const int vv = v + dv;
-        if (vv < 0 || vv >= h) continue;
-        for (int du = -R; du <= R; ++du) {
-          const int uu = u + du;
-          if (uu < 0 || uu >= w || labels.at(uu, vv) != c) continue;
-          const float zz = depth.at(uu, vv);
-          if (zz > 0.0f) window.push_back(zz);
-        }
-      }
+      ForEachSameLabel(depth, labels, u, v, R, [&](int, int, float zz) { window.push_back(zz); });
       if (int(window.size()) < params.filter_min_support) continue;
       const auto mid = window.begin() + window.size() / 2;
       std::nth_element(window.begin(), mid, window.end());
@@ -104,20 +112,13 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
       int n = 0;
-      for (int dv = -R; dv <= R; ++dv) {
-        const int vv = v + dv;
-        if (vv < 0 || vv >= h) continue;
-        for (int du = -R; du <= R; ++du) {
-          const int uu = u + du;
-          if (uu < 0 || uu >= w || labels.at(uu, vv) != c) continue;
-          const float zz = depth.at(uu, vv);
-          if (!(zz > 0.0f) || std::abs(zz - m) > gate) continue;
-          const Eigen::Vector3d row(1.0, du, dv);
-          A += row * row.transpose();
-          b += row * double(zz - m);
-          ++n;
-        }
-      }
+      ForEachSameLabel(depth, labels, u, v, R, [&](int du, int dv, float zz) {
+        if (std::abs(zz - m) > gate) return;
+        const Eigen::Vector3d row(1.0, du, dv);
+        A += row * row.transpose();
+        b += row * double(zz - m);
+        ++n;
+      });
       // A window whose inliers lie on one line (a petiole one pixel wide)
       // fixes no plane: its median stands in.
       const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
