@@ -1,6 +1,8 @@
 // Rendering cost of one 640x480 frame (depth, labels and RGB) of a full grown
 // vine (seed 1, default parameters) seen along its scan trajectory, and of
-// building the renderer for it.
+// building the renderer for it. BM_RenderFrame is the default renderer
+// (supersampled thin structures, textured RGB); BM_RenderFrameFlat leaves
+// both out, one ray per pixel and flat albedo, to show what they cost.
 #include <benchmark/benchmark.h>
 
 #include "plants/grapevine.h"
@@ -40,9 +42,9 @@ size_t CountHits(const RenderedFrame& frame) {
 }
 
 // Steady-state cost: one frame rendered into reused buffers.
-void BM_RenderFrame(benchmark::State& state) {
+void RenderFrames(benchmark::State& state, const EmbreeRendererParams& params) {
   const BenchScene b;
-  const EmbreeRenderer renderer(b.scene);
+  const EmbreeRenderer renderer(b.scene, params);
   size_t i = 0, hits = 0;
   RenderedFrame frame;
   for (auto _ : state) {
@@ -60,7 +62,17 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["spheres"] = double(b.scene.spheres.size());
   state.counters["views"] = double(b.poses.size());
 }
+
+void BM_RenderFrame(benchmark::State& state) { RenderFrames(state, EmbreeRendererParams{}); }
 BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond);
+
+void BM_RenderFrameFlat(benchmark::State& state) {
+  EmbreeRendererParams flat;
+  flat.supersample = false;
+  flat.texture = false;
+  RenderFrames(state, flat);
+}
+BENCHMARK(BM_RenderFrameFlat)->Unit(benchmark::kMillisecond);
 
 // The same with a fresh frame each time, as a dataset that keeps every frame
 // pays it (first touch of 3 MB of new memory).

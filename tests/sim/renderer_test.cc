@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <string>
 
 #include "core/classes.h"
+#include "core/error.h"
 #include "core/polyline.h"
+#include "plants/grapevine.h"
+#include "sim/camera.h"
 #include "sim/trajectory.h"
 #include "sim_test_util.h"
 
@@ -180,13 +185,13 @@ TEST(EmbreeRenderer, RepeatedSkeletonPointsRenderLikeAPlainTube) {
   EXPECT_EQ(differ, 0u);
 }
 
-TEST(EmbreeRenderer, MissesAreEmptySky) {
+TEST(EmbreeRenderer, MissesHaveNoDepthNorLabelsAndABackgroundOfTheirDirection) {
   const HeadOnTube f;
   const CameraIntrinsics k = OddCamera();
-  // Looking away from the tube.
-  const RenderedFrame frame =
-      EmbreeRenderer(f.scene).Render(LookAt(Vec3(0, f.d, 0), Vec3(0, 2 * f.d, 0)), k);
-  const RenderedFrame empty = EmbreeRenderer(Scene{}).Render(f.X_WC, k);
+  // Looking away from the tube, and the same view of an empty scene.
+  const Pose away = LookAt(Vec3(0, f.d, 0.5), Vec3(0, 2 * f.d, 0.5));
+  const RenderedFrame frame = EmbreeRenderer(f.scene).Render(away, k);
+  const RenderedFrame empty = EmbreeRenderer(Scene{}).Render(away, k);
   for (const RenderedFrame* fr : {&frame, &empty}) {
     for (size_t i = 0; i < fr->depth.data.size(); ++i) {
       ASSERT_EQ(fr->depth.data[i], 0.0f);
@@ -194,12 +199,36 @@ TEST(EmbreeRenderer, MissesAreEmptySky) {
       ASSERT_EQ(fr->instance.data[i], 0);
     }
   }
-  // The sky is one colour, and the tube is not drawn in it.
-  const Rgb8 sky = frame.rgb.data[0];
-  for (const Rgb8& c : frame.rgb.data) ASSERT_TRUE(c.r == sky.r && c.g == sky.g && c.b == sky.b);
+  // The tube is not drawn in the background; above the horizon (sky and far
+  // rows, at infinity) it is the same from another place with the same
+  // orientation, below it the ground plane goes on.
+  Pose moved = away;
+  moved.translation() += Vec3(0.7, -0.3, 0.2);
+  const RenderedFrame elsewhere = EmbreeRenderer(Scene{}).Render(moved, k);
+  ASSERT_EQ(frame.rgb.data.size(), empty.rgb.data.size());
+  size_t above = 0;
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const Rgb8 a = frame.rgb.at(u, v), b = empty.rgb.at(u, v), c = elsewhere.rgb.at(u, v);
+      ASSERT_TRUE(a.r == b.r && a.g == b.g && a.b == b.b) << u << "," << v;
+      if ((away.linear() * k.Ray(u, v)).z() <= 0.0) continue;
+      ASSERT_TRUE(a.r == c.r && a.g == c.g && a.b == c.b) << u << "," << v;
+      ++above;
+    }
+  }
+  EXPECT_GT(above, size_t(k.width) * k.height / 3);
+  // ... and not flat: clouds, far rows and the ground beyond the scene give
+  // it structure.
+  double mean = 0, var = 0;
+  for (const Rgb8& c : frame.rgb.data) mean += Luma(c) / double(frame.rgb.data.size());
+  for (const Rgb8& c : frame.rgb.data) var += std::pow(Luma(c) - mean, 2) / double(frame.rgb.data.size());
+  EXPECT_GT(std::sqrt(var), 5.0);
+  // The tube stands out against what lies behind it (here the far rows at
+  // the horizon).
   const RenderedFrame hit = EmbreeRenderer(f.scene).Render(f.X_WC, k);
-  const Rgb8 tube = hit.rgb.at(int(k.cx), int(k.cy));
-  EXPECT_GT(std::abs(Luma(tube) - Luma(sky)), 20.0);
+  const RenderedFrame behind = EmbreeRenderer(Scene{}).Render(f.X_WC, k);
+  const Rgb8 tube = hit.rgb.at(int(k.cx), int(k.cy)), back = behind.rgb.at(int(k.cx), int(k.cy));
+  EXPECT_GT(std::hypot(tube.r - back.r, tube.g - back.g, tube.b - back.b), 30.0);
 }
 
 TEST(EmbreeRenderer, DepthOutsideTheSensorRangeIsZeroButStillLabelled) {
@@ -335,6 +364,215 @@ TEST(EmbreeRenderer, TrajectoryViewOfAnAssembledVineCentresTheTargetNode) {
     EXPECT_EQ(frame.semantic.at(cu, cv), ToId(SemanticClass::kNode));
     EXPECT_NEAR(frame.depth.at(cu, cv), tp.distance - 0.005, kDepthTol);
   }
+}
+
+// A tube or sphere narrower than a pixel keeps its label along its length,
+// and each of its labelled pixels back-projects onto it (within the
+// sub-sample offset, well under 1 mm here), never at the depth of the wall
+// behind it.
+struct ThinStructures {
+  static constexpr double kDistance = 0.5;  // camera to the structures (m)
+  CameraIntrinsics camera = OddCamera();
+  Pose X_WC = LookAt(Vec3(0, kDistance, 0), Vec3::Zero());
+  double metres_per_px = kDistance / camera.fx;
+  Scene scene;
+  ThinStructures() {
+    Mesh wall;  // behind everything, so that missed centre rays have a depth
+    wall.vertices = {Vec3f(-1, -0.3f, -1), Vec3f(1, -0.3f, -1), Vec3f(1, -0.3f, 1), Vec3f(-1, -0.3f, 1)};
+    wall.triangles = {Eigen::Vector3i(0, 1, 2), Eigen::Vector3i(0, 2, 3)};
+    wall.cls = ToId(SemanticClass::kPost);
+    scene.meshes.push_back(wall);
+  }
+};
+
+TEST(EmbreeRenderer, TubesNarrowerThanAPixelKeepTheirLabelAlongTheirLength) {
+  for (const double width_px : {0.4, 0.8}) {
+    for (const bool upright : {true, false}) {
+      ThinStructures f;
+      const double r = 0.5 * width_px * f.metres_per_px;
+      // 0.3 m long, slanting by ~20 px across it so that the tube passes
+      // every sub-pixel phase; upright tubes run down the rows, lying ones
+      // along the columns.
+      const double half = 0.15, slant = 0.02;
+      const Vec3 a = upright ? Vec3(-slant / 2, 0, -half) : Vec3(-half, 0, -slant / 2);
+      const Vec3 b = upright ? Vec3(slant / 2, 0, half) : Vec3(half, 0, slant / 2);
+      f.scene.tubes.push_back(MakeTube({a, b}, float(r), SemanticClass::kCane, 7));
+      const Polyline axis({a, b});
+      const RenderedFrame frame = EmbreeRenderer(f.scene).Render(f.X_WC, f.camera);
+      EmbreeRendererParams single;
+      single.supersample = false;
+      const RenderedFrame centre_only = EmbreeRenderer(f.scene, single).Render(f.X_WC, f.camera);
+
+      // Rows (or columns) the tube crosses, without its ends.
+      const Eigen::Vector2d pa = f.camera.Project(f.X_WC.inverse() * a);
+      const Eigen::Vector2d pb = f.camera.Project(f.X_WC.inverse() * b);
+      const int along0 = int(std::ceil(upright ? std::min(pa.y(), pb.y()) : std::min(pa.x(), pb.x()))) + 2;
+      const int along1 = int(std::floor(upright ? std::max(pa.y(), pb.y()) : std::max(pa.x(), pb.x()))) - 2;
+      const int across = upright ? f.camera.width : f.camera.height;
+      auto at = [&](const auto& image, int s, int c) { return upright ? image.at(c, s) : image.at(s, c); };
+      int lines = 0, kept = 0, kept_centre_only = 0, widest = 0;
+      for (int s = along0; s <= along1; ++s) {
+        int n = 0, n_centre = 0;
+        for (int c = 0; c < across; ++c) {
+          n_centre += at(centre_only.instance, s, c) == 7;
+          if (at(frame.instance, s, c) != 7) continue;
+          ++n;
+          ASSERT_EQ(at(frame.semantic, s, c), ToId(SemanticClass::kCane));
+          const int u = upright ? c : s, v = upright ? s : c;
+          const float z = frame.depth.at(u, v);
+          ASSERT_GT(z, 0.0f) << u << "," << v;
+          double to_axis = 0;
+          axis.Project(f.X_WC * BackProject(f.camera, u, v, z), &to_axis);
+          ASSERT_LT(to_axis, 1e-3) << width_px << " px, " << u << "," << v;
+          EXPECT_LT(to_axis, r + std::sqrt(2.0) / 3 * f.metres_per_px + 1e-5) << width_px << " px, " << u << "," << v;
+        }
+        ++lines;
+        kept += n > 0;
+        kept_centre_only += n_centre > 0;
+        widest = std::max(widest, n);
+      }
+      ASSERT_GT(lines, 200);
+      const double share = double(kept) / lines, share_centre_only = double(kept_centre_only) / lines;
+      const std::string name = (upright ? "upright_" : "lying_") + std::to_string(int(10 * width_px));
+      RecordProperty(name + "_px_rows_kept", std::to_string(share));
+      RecordProperty(name + "_px_rows_kept_centre_only", std::to_string(share_centre_only));
+      EXPECT_GE(share, 0.9) << width_px << " px, upright " << upright;
+      // One ray per pixel loses it about as often as it is narrower than a pixel ...
+      EXPECT_LT(share_centre_only, width_px + 0.1) << width_px << " px, upright " << upright;
+      // ... and its label spreads at most to the two pixels it can touch.
+      EXPECT_LE(widest, 2) << width_px << " px, upright " << upright;
+    }
+  }
+}
+
+TEST(EmbreeRenderer, SpheresNarrowerThanAPixelAreNotLost) {
+  // Buds 1.2 px across at every sub-pixel phase: one ray per pixel misses
+  // those centred near a pixel corner.
+  ThinStructures f;
+  const double r = 0.6 * f.metres_per_px;
+  const int n = 7;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      // 12 px apart, shifted by 1/7 px per step in each direction.
+      const double x = (12.0 * (i - n / 2) + i / double(n)) * f.metres_per_px;
+      const double z = (12.0 * (j - n / 2) + j / double(n)) * f.metres_per_px;
+      f.scene.spheres.push_back(Sphere{Vec3f(float(x), 0, float(z)), float(r), ToId(SemanticClass::kNode),
+                                       uint16_t(1 + i * n + j)});
+    }
+  }
+  const RenderedFrame frame = EmbreeRenderer(f.scene).Render(f.X_WC, f.camera);
+  std::vector<int> pixels(n * n + 1, 0);
+  for (int v = 0; v < f.camera.height; ++v) {
+    for (int u = 0; u < f.camera.width; ++u) {
+      const uint16_t id = frame.instance.at(u, v);
+      if (id == 0) continue;
+      ++pixels[id];
+      const Sphere& s = f.scene.spheres[id - 1];
+      const Vec3 p_W = f.X_WC * BackProject(f.camera, u, v, frame.depth.at(u, v));
+      ASSERT_LT(std::abs((p_W - s.center.cast<double>()).norm() - r), 0.5 * f.metres_per_px) << u << "," << v;
+    }
+  }
+  for (int id = 1; id <= n * n; ++id) EXPECT_GE(pixels[id], 1) << "sphere " << id;
+}
+
+TEST(EmbreeRenderer, SupersamplingLeavesWideSurfacesAlone) {
+  // Canes 10 px wide are sampled by their centre rays only: labels and
+  // depth are those of the renderer without supersampling.
+  const HeadOnTube f;
+  const CameraIntrinsics k = OddCamera();
+  EmbreeRendererParams single;
+  single.supersample = false;
+  const RenderedFrame a = EmbreeRenderer(f.scene).Render(f.X_WC, k);
+  const RenderedFrame b = EmbreeRenderer(f.scene, single).Render(f.X_WC, k);
+  EXPECT_EQ(a.depth.data, b.depth.data);
+  EXPECT_EQ(a.instance.data, b.instance.data);
+}
+
+TEST(EmbreeRenderer, SurfaceColourIsTheSameFromEveryView) {
+  // Points on a textured cane and on the ground, each seen through the
+  // centre pixel of two cameras from different directions and distances:
+  // Lambert shading and a texture fixed to the surface give both the same
+  // colour, and the texture makes the points differ from one another.
+  Scene scene;
+  scene.tubes.push_back(MakeTube({{-0.3, 0, 0.3}, {0.3, 0, 0.32}}, 0.006f, SemanticClass::kCane, 1));
+  scene.meshes.push_back(AssembleScene(SceneParams{}, plants::PlantModel{}).meshes.at(0));  // the ground
+  ASSERT_EQ(scene.meshes[0].cls, ToId(SemanticClass::kGround));
+  const EmbreeRenderer renderer(scene);
+  CameraIntrinsics k;  // a small window around the optical axis of the odd camera
+  k.width = k.height = 33;
+  k.fx = k.fy = OddCamera().fx;
+  k.cx = k.cy = 16;
+  k.min_depth = 0.05;
+  k.max_depth = 5.0;
+  struct Point {
+    Vec3 p, normal;
+  };
+  std::vector<Point> points;
+  for (int i = 0; i < 12; ++i) {
+    const double x = -0.25 + 0.045 * i;
+    points.push_back({Vec3(x, 0.006, 0.3 + 0.02 * (x + 0.3) / 0.6), Vec3::UnitY()});  // the cane's front
+    points.push_back({Vec3(x, 0.2 + 0.013 * i, 0.0), Vec3::UnitZ()});                  // the ground
+  }
+  std::vector<double> luma;
+  for (const Point& pt : points) {
+    const Vec3 side = pt.normal.cross(Vec3::UnitX());  // both normals are perpendicular to x
+    std::array<Rgb8, 2> seen;
+    for (int view = 0; view < 2; ++view) {
+      const double distance = view == 0 ? 0.3 : 0.42, tilt = view == 0 ? 0.35 : -0.3;  // rad off the normal
+      const Vec3 eye = pt.p + distance * (std::cos(tilt) * pt.normal + std::sin(tilt) * side);
+      const RenderedFrame frame = renderer.Render(LookAt(eye, pt.p), k);
+      ASSERT_NEAR(frame.depth.at(16, 16), (pt.p - eye).norm(), 2e-4);
+      seen[size_t(view)] = frame.rgb.at(16, 16);
+    }
+    EXPECT_LE(std::abs(seen[0].r - seen[1].r), 2) << pt.p.transpose();
+    EXPECT_LE(std::abs(seen[0].g - seen[1].g), 2) << pt.p.transpose();
+    EXPECT_LE(std::abs(seen[0].b - seen[1].b), 2) << pt.p.transpose();
+    luma.push_back(Luma(seen[0]));
+  }
+  // The texture, not just the shading, varies from point to point.
+  for (int kind = 0; kind < 2; ++kind) {
+    double lo = 255, hi = 0;
+    for (size_t i = size_t(kind); i < luma.size(); i += 2) {
+      lo = std::min(lo, luma[i]);
+      hi = std::max(hi, luma[i]);
+    }
+    EXPECT_GT(hi - lo, 10.0) << (kind == 0 ? "cane" : "ground");
+  }
+}
+
+TEST(EmbreeRenderer, TexturedVineRendersByteIdentically) {
+  // Same scene, same pose: the same bytes, from a second renderer and after
+  // rendering other views (no state carries over between frames).
+  const plants::PlantModel plant =
+      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+  const Scene scene = AssembleScene(SceneParams{}, plant);
+  std::vector<Vec3> targets;
+  for (const auto& region : plant.regions) targets.push_back(region.anchor);
+  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  ASSERT_GE(poses.size(), 2u);
+  const CameraIntrinsics k = CameraParams{}.Intrinsics();
+  const EmbreeRenderer first(scene), second(scene);
+  const RenderedFrame a = first.Render(poses[0].X_WC, k);
+  RenderedFrame b;
+  second.Render(poses[1].X_WC, k, &b);
+  second.Render(poses[0].X_WC, k, &b);
+  EXPECT_EQ(a.depth.data, b.depth.data);
+  EXPECT_EQ(a.semantic.data, b.semantic.data);
+  EXPECT_EQ(a.instance.data, b.instance.data);
+  ASSERT_EQ(a.rgb.data.size(), b.rgb.data.size());
+  EXPECT_EQ(0, std::memcmp(a.rgb.data.data(), b.rgb.data.data(), a.rgb.data.size() * sizeof(Rgb8)));
+}
+
+TEST(EmbreeRendererParams, RejectsAThinThresholdOutOfRangeNamingTheField) {
+  EmbreeRendererParams params;
+  params.thin_px = 0.0;
+  try {
+    EmbreeRenderer renderer(Scene{}, params);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("thin_px"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(EmbreeRendererParams{}.Validate());
 }
 
 }  // namespace
