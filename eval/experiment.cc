@@ -53,7 +53,7 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
 
   t0 = Clock::now();
   const sim::Scene scene = sim::AssembleScene(config.scene, plant, grown.neighbours);
-  const sim::EmbreeRenderer renderer(scene);
+  const sim::EmbreeRenderer renderer(scene, config.sensors.renderer);
   const std::vector<Vec3> targets = config.trajectory.type == "file"
                                         ? std::vector<Vec3>{}
                                         : sim::TrajectoryTargets(config.trajectory, plant);

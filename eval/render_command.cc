@@ -77,7 +77,7 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
       GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed,
                       /*episode=*/0);
   const sim::Scene scene = sim::AssembleScene(config.scene, plants.target, plants.neighbours);
-  const sim::EmbreeRenderer renderer(scene);
+  const sim::EmbreeRenderer renderer(scene, config.sensors.renderer);
   const std::vector<Vec3> targets = config.trajectory.type == "file"
                                         ? std::vector<Vec3>{}
                                         : sim::TrajectoryTargets(config.trajectory, plants.target);

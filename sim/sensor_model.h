@@ -1,6 +1,7 @@
 // All sensor models of one episode together: the camera with its depth
-// model, the segmentation network's output and the reported poses, and the
-// function that renders a trajectory through them.
+// model, the segmentation network's output, the reported poses and how the
+// renderer samples and shades the images, and the function that renders a
+// trajectory through them.
 #pragma once
 
 #include <vector>
@@ -22,18 +23,21 @@ struct SensorParams {
   CameraParams camera;
   SegmentationParams segmentation;
   PoseNoiseParams pose;
+  EmbreeRendererParams renderer;  // image formation, not noise: the ideal twin keeps it
 
   template <class A>
   void Visit(A& a) {
     a("camera", camera, "camera and its depth error model");
     a("segmentation", segmentation, "segmentation network output model");
     a("pose", pose, "reported pose model");
+    a("renderer", renderer, "Embree renderer: sub-pixel samples at thin structures, RGB texture");
   }
 };
 
 // The ideal twin of `sensors`: the same camera geometry (preset name,
 // resolution, field of view, depth range, so the same pixels see the same
-// surfaces) with the ideal depth model, perfect segmentation and true poses.
+// surfaces, and the same renderer settings) with the ideal depth model,
+// perfect segmentation and true poses.
 // Running an episode with it instead shows what the sensor errors cost.
 SensorParams IdealSensors(const SensorParams& sensors);
 

@@ -132,6 +132,26 @@ TEST_F(RenderPipelineCli, AnyTrajectoryTypeAndAPoseFileRender) {
   }
 }
 
+TEST_F(RenderPipelineCli, RendererKeysReachTheRenderer) {
+  // renderer.texture=false changes the RGB images only: depth and labels
+  // come from the same rays.
+  ASSERT_EQ(render_.code, 0) << render_.output;
+  const Result r = Prunebench("render " + kScene + " " + kSmall + " renderer.texture=false --out " + Out("flat"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path flat = Out("flat");
+  EXPECT_NE(pb::ReadTextFile(flat / "rgb" / "000000.png"), pb::ReadTextFile(Dataset() / "rgb" / "000000.png"));
+  for (const char* sub : {"depth", "semantic", "instance"}) {
+    EXPECT_EQ(pb::ReadTextFile(flat / sub / "000000.png"), pb::ReadTextFile(Dataset() / sub / "000000.png"))
+        << sub;
+  }
+  EXPECT_NE(pb::ReadTextFile(flat / "config.resolved.yaml").find("texture: false"), std::string::npos);
+  // Out of range: named with its key.
+  const Result bad = Prunebench("render " + kScene + " renderer.thin_px=0.1 --out " + Out("bad"));
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  ExpectMentions(bad, {"renderer.thin_px", "0.1"});
+  ExpectNoOutput(Out("bad"));
+}
+
 TEST_F(RenderPipelineCli, UnknownTrajectoryOrCameraPresetExits2) {
   Result r = Prunebench("render " + kScene + " --trajectory spiral --out " + Out("a"));
   EXPECT_EQ(r.code, 2) << r.output;
