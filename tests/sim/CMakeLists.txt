@@ -9,7 +9,7 @@ pb_add_test(sim_noise_test
   SOURCES camera_presets_test.cc depth_noise_test.cc segmentation_noise_test.cc pose_noise_test.cc
   LIBS prunebench::sim prunebench::plants)
 # Datasets on disk, read back by OpenCV directly (a second, independent path).
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc features2d)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc features2d calib3d)
 pb_add_test(dataset_io_test
   SOURCES dataset_io_test.cc
   LIBS prunebench::sim prunebench::plants prunebench::pipeline opencv_core opencv_imgcodecs)
@@ -17,5 +17,5 @@ target_include_directories(dataset_io_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS}
 # The Embree RGB's texture, measured as odometry would: corner detectors.
 pb_add_test(sim_texture_test
   SOURCES renderer_texture_test.cc
-  LIBS prunebench::sim prunebench::plants opencv_core opencv_imgproc opencv_features2d)
+  LIBS prunebench::sim prunebench::plants opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 target_include_directories(sim_texture_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

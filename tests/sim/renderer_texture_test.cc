@@ -1,12 +1,15 @@
 // The Embree renderer's RGB has texture enough for feature-based odometry:
-// surfaces carry intensity structure beyond their shading, and a corner
-// detector finds features on the plant.
+// surfaces carry intensity structure beyond their shading, a corner
+// detector finds features on the plant, and ORB matches between consecutive
+// frames of a scan recover the camera's motion.
 #include <gtest/gtest.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -149,6 +152,113 @@ TEST(EmbreeRendererTexture, CornerDetectorsFindFeaturesOnAVine) {
   orb->detectAndCompute(Grey(views.textured.rgb), cv::noArray(), keypoints, descriptors);
   RecordProperty("orb_textured", std::to_string(keypoints.size()));
   EXPECT_GE(keypoints.size(), 500u);
+}
+
+// Frame-to-frame visual odometry as an RGB-D SLAM front end does it: ORB
+// features of frame a lifted to 3D by its depth, matched to frame b, and
+// the motion from a PnP RANSAC. Returns the number of inliers (0 when it
+// fails) and the errors against the true relative pose.
+struct OdometryStep {
+  int inliers = 0;
+  double translation_mm = 0, rotation_deg = 0;
+};
+
+OdometryStep Odometry(const RenderedFrame& a, const RenderedFrame& b, const CameraIntrinsics& k,
+                      const Pose& X_WCa, const Pose& X_WCb) {
+  const cv::Ptr<cv::ORB> orb = cv::ORB::create(/*nfeatures=*/1500);
+  std::vector<cv::KeyPoint> ka, kb;
+  cv::Mat da, db;
+  orb->detectAndCompute(Grey(a.rgb), cv::noArray(), ka, da);
+  orb->detectAndCompute(Grey(b.rgb), cv::noArray(), kb, db);
+  if (ka.empty() || kb.empty()) return {};
+  std::vector<std::vector<cv::DMatch>> knn;
+  cv::BFMatcher(cv::NORM_HAMMING).knnMatch(da, db, knn, 2);
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  for (const auto& m : knn) {
+    if (m.size() < 2 || m[0].distance > 0.8f * m[1].distance) continue;  // Lowe's ratio test
+    const cv::Point2f pa = ka[size_t(m[0].queryIdx)].pt;
+    const float z = a.depth.at(int(std::lround(pa.x)), int(std::lround(pa.y)));
+    if (!(z > 0.0f)) continue;
+    object.emplace_back(float(z * (pa.x - k.cx) / k.fx), float(z * (pa.y - k.cy) / k.fy), z);
+    image.push_back(kb[size_t(m[0].trainIdx)].pt);
+  }
+  if (object.size() < 6) return {};
+  const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 500, 2.0f, 0.999, inliers))
+    return {};
+  cv::Matx33d R;
+  cv::Rodrigues(rvec, R);
+  Pose X_CbCa = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X_CbCa.linear()(r, c) = R(r, c);
+    X_CbCa.translation()[r] = tvec.at<double>(r);
+  }
+  const Pose error = (X_WCb.inverse() * X_WCa).inverse() * X_CbCa;
+  return {int(inliers.size()), 1e3 * error.translation().norm(),
+          Eigen::AngleAxisd(error.linear()).angle() * 180.0 / 3.14159265358979};
+}
+
+std::string Describe(const OdometryStep& s) {
+  return std::to_string(s.inliers) + " inliers, " + std::to_string(s.translation_mm) + " mm, " +
+         std::to_string(s.rotation_deg) + " deg";
+}
+
+TEST(EmbreeRendererTexture, OrbOdometryRecoversTheMotionBetweenScanFrames) {
+  // A zigzag scan of a full vine at 5 images/s (1 cm between frames), every
+  // tenth step: ORB matches alone bring each step's motion back within
+  // 3 mm and 0.3 deg. (Canes against sky and ground give flat albedo
+  // corners too, so here texture adds matches rather than making them.)
+  const plants::PlantModel plant =
+      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+  const Scene scene = AssembleScene(SceneParams{}, plant);
+  std::vector<Vec3> targets;
+  for (const auto& region : plant.regions) targets.push_back(region.anchor);
+  TrajectoryParams zigzag;
+  zigzag.type = "zigzag";
+  zigzag.frame_rate = 5.0;
+  const std::vector<TimedPose> poses = MakeTrajectory(zigzag, targets);
+  const CameraIntrinsics camera = CameraParams{}.Intrinsics();
+  const EmbreeRenderer textured(scene);
+  EmbreeRendererParams flat_params;
+  flat_params.texture = false;
+  const EmbreeRenderer flat(scene, flat_params);
+  constexpr int kSteps = 12, kEvery = 10;
+  ASSERT_GT(poses.size(), size_t(kEvery * (kSteps - 1) + 1));
+  for (int s = 0; s < kSteps; ++s) {
+    const Pose& X_a = poses[size_t(kEvery * s)].X_WC;
+    const Pose& X_b = poses[size_t(kEvery * s) + 1].X_WC;
+    const OdometryStep t = Odometry(textured.Render(X_a, camera), textured.Render(X_b, camera), camera, X_a, X_b);
+    const OdometryStep f = Odometry(flat.Render(X_a, camera), flat.Render(X_b, camera), camera, X_a, X_b);
+    RecordProperty("step_" + std::to_string(s), Describe(t) + "; flat: " + Describe(f));
+    EXPECT_GE(t.inliers, 60) << "step " << s;
+    EXPECT_LT(t.translation_mm, 3.0) << "step " << s;
+    EXPECT_LT(t.rotation_deg, 0.3) << "step " << s;
+  }
+}
+
+TEST(EmbreeRendererTexture, OdometryOverBareGroundNeedsTheTexture) {
+  // A platform camera looking down at the ground between the rows, moving
+  // 1 cm: with flat albedo the image is smooth shading, nothing to match;
+  // the soil, grass and clods give ORB the motion within 3 mm and 0.3 deg.
+  Scene scene;
+  scene.meshes.push_back(AssembleScene(SceneParams{}, plants::PlantModel{}).meshes.at(0));
+  const CameraIntrinsics camera = CameraParams{}.Intrinsics();
+  const Pose X_a = LookAt(Vec3(0.1, 0.6, 0.8), Vec3(0.1, 0.6, 0.0), Vec3::UnitY());
+  const Pose X_b = LookAt(Vec3(0.11, 0.6, 0.8), Vec3(0.11, 0.6, 0.0), Vec3::UnitY());
+  EmbreeRendererParams flat_params;
+  flat_params.texture = false;
+  const EmbreeRenderer textured(scene), flat(scene, flat_params);
+  const OdometryStep t = Odometry(textured.Render(X_a, camera), textured.Render(X_b, camera), camera, X_a, X_b);
+  const OdometryStep f = Odometry(flat.Render(X_a, camera), flat.Render(X_b, camera), camera, X_a, X_b);
+  RecordProperty("textured", Describe(t));
+  RecordProperty("flat", Describe(f));
+  EXPECT_GE(t.inliers, 60);
+  EXPECT_LT(t.translation_mm, 3.0);
+  EXPECT_LT(t.rotation_deg, 0.3);
+  EXPECT_LT(f.inliers, 10);
 }
 
 }  // namespace
