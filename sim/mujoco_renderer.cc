@@ -15,6 +15,7 @@
 
 #include "core/classes.h"
 #include "core/error.h"
+#include "sim/appearance.h"
 
 namespace pb::sim {
 namespace {
@@ -31,11 +32,12 @@ int FacetsFor(double r, double sag) {
   return int(std::ceil(std::numbers::pi / std::acos(1.0 - sag / r)));
 }
 
-// One sun plus ambient light in the direction and split of the Embree
-// renderer, so that both images are lit alike.
-Vec3f SunDirection() { return Vec3f(0.35f, 0.45f, 0.82f).normalized(); }
-constexpr float kAmbient = 0.3f;
-constexpr float kDiffuse = 0.7f;
+// Three values for an MJCF attribute.
+std::string Triple(const LinearRgb& c) {
+  std::ostringstream os;
+  os << c[0] << ' ' << c[1] << ' ' << c[2];
+  return os.str();
+}
 
 // Near clip plane (m). OpenGL needs n > 0, and depth resolution near z is
 // about z^2 / n * 2^-24: 1-10 mm keeps it below 0.1 mm out to 3 m while
@@ -260,17 +262,22 @@ class MjcfWriter {
        << "<asset>\n";
     for (int c = 0; c < 256; ++c) {
       if (!used_classes_[c]) continue;
-      const std::array<uint8_t, 3> rgb = ClassColor(FromId(uint8_t(c)));
-      os << "<material name=\"c" << c << "\" rgba=\"" << rgb[0] / 255.0 << ' '
-         << rgb[1] / 255.0 << ' ' << rgb[2] / 255.0
+      // The albedos of sim/appearance.h, as the Embree renderer's flat RGB.
+      os << "<material name=\"c" << c << "\" rgba=\"" << Triple(ClassAlbedo(uint8_t(c)))
          << " 1\" specular=\"0\" shininess=\"0\" reflectance=\"0\"/>\n";
     }
     os << assets_.str() << "</asset>\n"
        << "<worldbody>\n"
+       // The shared sun, and the sky hemisphere, which MuJoCo cannot light
+       // with: bounce + (sky - bounce) (1 + n_z) / 2 is its mean as ambient
+       // light plus half the sky-bounce difference straight from above,
+       // exact on surfaces facing up or sideways, too bright by up to that
+       // half on those facing down.
        << "<light directional=\"true\" castshadow=\"false\" dir=\"" << -sun.x() << ' '
-       << -sun.y() << ' ' << -sun.z() << "\" ambient=\"" << kAmbient << ' ' << kAmbient << ' '
-       << kAmbient << "\" diffuse=\"" << kDiffuse << ' ' << kDiffuse << ' ' << kDiffuse
-       << "\" specular=\"0 0 0\"/>\n"
+       << -sun.y() << ' ' << -sun.z() << "\" ambient=\"" << Triple(kMeanSkyLight)
+       << "\" diffuse=\"" << Triple(kSunLight) << "\" specular=\"0 0 0\"/>\n"
+       << "<light directional=\"true\" castshadow=\"false\" dir=\"0 0 -1\" ambient=\"0 0 0\" "
+       << "diffuse=\"" << Triple(kSkyFromAbove) << "\" specular=\"0 0 0\"/>\n"
        // The sensor: moved to X_WC before each render.
        << "<camera name=\"sensor\" pos=\"0 0 0\" ipd=\"0\" fovy=\"45\"/>\n"
        << geoms_.str() << "</worldbody>\n</mujoco>\n";
@@ -565,15 +572,20 @@ void MujocoRenderer::Render(const Pose& X_WC, RenderedFrame* out) {
   // Window depth d in [0, 1] back to optical z: z = n / (1 - d (1 - n/f)).
   const double depth_scale = 1.0 - n / f;
   const double min_depth = im.camera.min_depth, max_depth = im.camera.max_depth;
+  auto to_byte = [](float x) { return uint8_t(std::clamp(int(x * 255.0f + 0.5f), 0, 255)); };
+  const Rgb8 sky{to_byte(kFlatSky[0]), to_byte(kFlatSky[1]), to_byte(kFlatSky[2])};
   for (int row = 0; row < h; ++row) {
     const int v = h - 1 - row;  // OpenGL rows run bottom-up
     for (int u = 0; u < w; ++u) {
       const size_t gl_px = size_t(row) * w + u;
       const unsigned char* c = &im.rgb[3 * gl_px];
-      frame.rgb.at(u, v) = Rgb8{c[0], c[1], c[2]};
       const unsigned char* id = &im.ids[3 * gl_px];
       const unsigned seg = unsigned(id[0]) | (unsigned(id[1]) << 8) | (unsigned(id[2]) << 16);
-      if (seg == 0) continue;  // nothing hit
+      if (seg == 0) {  // nothing hit: the plain sky of the Embree renderer without texture
+        frame.rgb.at(u, v) = sky;
+        continue;
+      }
+      frame.rgb.at(u, v) = Rgb8{c[0], c[1], c[2]};
       PB_CHECK(seg <= unsigned(num_scene_geoms) && seg_valid[seg],
                "segmentation colour names no scene geom");
       frame.semantic.at(u, v) = seg_cls[seg];

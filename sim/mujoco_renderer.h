@@ -53,9 +53,11 @@ class MujocoRenderer {
   MujocoRenderer& operator=(const MujocoRenderer&) = delete;
 
   // Renders the view of camera X_WC: depth (optical z) and labels from an
-  // id-colour segmentation pass, RGB from a lit pass (per-class colour, one
-  // sun, black where nothing is hit). Not thread-safe: one OpenGL context per
-  // renderer, made current on the calling thread for each render.
+  // id-colour segmentation pass, RGB from a lit pass (the albedos, sun and
+  // mean sky light of sim/appearance.h; the plain sky where nothing is hit),
+  // comparable with the Embree renderer's RGB without texture. Not
+  // thread-safe: one OpenGL context per renderer, made current on the
+  // calling thread for each render.
   RenderedFrame Render(const Pose& X_WC);
   // The same into `frame`, reusing its buffers.
   void Render(const Pose& X_WC, RenderedFrame* frame);

@@ -15,6 +15,7 @@
 
 #include "core/classes.h"
 #include "core/error.h"
+#include "sim/appearance.h"
 
 namespace pb::sim {
 namespace {
@@ -84,17 +85,18 @@ inline void Store(const Colour& c, Rgb8& out) {
   out.b = ToByte(c.b);
 }
 Colour FromRgb8(const Rgb8& c) { return Colour{float(c.r), float(c.g), float(c.b)} * (1.0f / 255.0f); }
+constexpr Colour FromLinear(const LinearRgb& c) { return {c[0], c[1], c[2]}; }
 
-// Lighting: a sun from above the robot side and a sky hemisphere, bluish
-// from above and the brownish bounce of the ground from below.
-constexpr Colour kSunLight{0.62f, 0.595f, 0.546f};
-constexpr Colour kSkyLight{0.36f, 0.40f, 0.46f};
-constexpr Colour kBounceLight{0.16f, 0.14f, 0.11f};
-Vec3f SunDirection() { return Vec3f(0.35f, 0.45f, 0.82f).normalized(); }
+// Lighting (sim/appearance.h): a sun from above the robot side and a sky
+// hemisphere, bluish from above and the brownish bounce of the ground from
+// below.
+constexpr Colour kSun = FromLinear(kSunLight);
+constexpr Colour kSky = FromLinear(kSkyLight);
+constexpr Colour kBounce = FromLinear(kBounceLight);
 
 // Background colours: sky from the horizon haze to the zenith, clouds, the
 // foliage of distant rows, and the haze that swallows the far ground.
-constexpr Colour kFlatSky{0.70f, 0.80f, 0.92f};
+constexpr Colour kPlainSky = FromLinear(kFlatSky);
 constexpr Colour kHorizon{0.78f, 0.84f, 0.90f};
 constexpr Colour kZenith{0.38f, 0.56f, 0.86f};
 constexpr Colour kCloud{0.93f, 0.94f, 0.96f};
@@ -237,13 +239,12 @@ float Detail(float cell, float resolution) { return Clamp01(2.0f * cell * resolu
 
 enum class Pattern : uint8_t { kPlain, kWood, kLeaf, kFruit, kPot, kGround };
 
-// One entry per class: the flat albedo (sRGB, 0..1; bark and wood tones
-// rather than the label colours, so that RGB does not give away the classes)
-// and the pattern laid over it. Wood: `grain` cells across the axis,
+// One entry per class: the flat albedo (ClassAlbedo, sim/appearance.h) and
+// the pattern laid over it. Wood: `grain` cells across the axis,
 // `stretch` times longer along it (bark strips when `strips`), and
 // isotropic `blotch` cells; contrasts are relative albedo changes.
 struct Look {
-  std::array<float, 3> albedo;
+  LinearRgb albedo;
   Pattern pattern = Pattern::kPlain;
   float stretch = 1.0f, grain_m = 0.0f, grain_contrast = 0.0f;
   bool strips = false;
@@ -255,29 +256,31 @@ struct Look {
 // The looks by class id; the last entry serves unknown ids.
 std::array<Look, kNumClasses + 1> MakeLooks() {
   std::array<Look, kNumClasses + 1> l{};
-  l.fill(Look{{0.5f, 0.5f, 0.5f}});
-  auto wood = [](std::array<float, 3> a, float stretch, float grain_m, float grain_contrast, bool strips,
-                 float blotch_m, float blotch_contrast) {
-    return Look{a,        Pattern::kWood, stretch,         grain_m,        grain_contrast,
-                strips,   blotch_m,       blotch_contrast, 1.0f - 1.0f / stretch,
-                1.0f / grain_m, 1.0f / blotch_m};
+  l.fill(Look{ClassAlbedo(uint8_t(kNumClasses))});
+  using C = SemanticClass;
+  auto wood = [&](C c, float stretch, float grain_m, float grain_contrast, bool strips, float blotch_m,
+                  float blotch_contrast) {
+    l[ToId(c)] = Look{ClassAlbedo(ToId(c)), Pattern::kWood,  stretch,
+                      grain_m,              grain_contrast,  strips,
+                      blotch_m,             blotch_contrast, 1.0f - 1.0f / stretch,
+                      1.0f / grain_m,       1.0f / blotch_m};
   };
-  auto at = [&](SemanticClass c) -> Look& { return l[ToId(c)]; };
+  auto patterned = [&](C c, Pattern pattern) { l[ToId(c)] = Look{ClassAlbedo(ToId(c)), pattern}; };
   // Old wood: long shaggy strips; one-year canes: smoother, finer grain.
-  at(SemanticClass::kTrunk) = wood({0.36f, 0.27f, 0.20f}, 7.0f, 0.004f, 0.75f, true, 0.02f, 0.35f);
-  at(SemanticClass::kCordon) = wood({0.40f, 0.30f, 0.22f}, 7.0f, 0.0035f, 0.7f, true, 0.018f, 0.35f);
-  at(SemanticClass::kArm) = wood({0.42f, 0.31f, 0.22f}, 6.0f, 0.003f, 0.65f, true, 0.015f, 0.3f);
-  at(SemanticClass::kSpur) = wood({0.45f, 0.33f, 0.23f}, 5.0f, 0.0025f, 0.6f, true, 0.012f, 0.3f);
-  at(SemanticClass::kCane) = wood({0.58f, 0.42f, 0.27f}, 4.0f, 0.002f, 0.9f, false, 0.01f, 0.4f);
-  at(SemanticClass::kNode) = wood({0.50f, 0.36f, 0.24f}, 1.0f, 0.0015f, 0.8f, false, 0.005f, 0.3f);
-  at(SemanticClass::kWire) = wood({0.65f, 0.66f, 0.68f}, 10.0f, 0.002f, 0.25f, false, 0.03f, 0.1f);
-  at(SemanticClass::kPost) = wood({0.45f, 0.40f, 0.33f}, 10.0f, 0.004f, 0.5f, true, 0.05f, 0.3f);
-  at(SemanticClass::kStem) = wood({0.30f, 0.55f, 0.25f}, 6.0f, 0.002f, 0.6f, false, 0.012f, 0.25f);
-  at(SemanticClass::kPetiole) = wood({0.45f, 0.65f, 0.30f}, 5.0f, 0.0015f, 0.5f, false, 0.01f, 0.2f);
-  at(SemanticClass::kLeaf) = Look{{0.20f, 0.50f, 0.18f}, Pattern::kLeaf};
-  at(SemanticClass::kFruit) = Look{{0.75f, 0.12f, 0.10f}, Pattern::kFruit};
-  at(SemanticClass::kPot) = Look{{0.25f, 0.22f, 0.22f}, Pattern::kPot};
-  at(SemanticClass::kGround) = Look{{0.42f, 0.36f, 0.28f}, Pattern::kGround};
+  wood(C::kTrunk, 7.0f, 0.004f, 0.75f, true, 0.02f, 0.35f);
+  wood(C::kCordon, 7.0f, 0.0035f, 0.7f, true, 0.018f, 0.35f);
+  wood(C::kArm, 6.0f, 0.003f, 0.65f, true, 0.015f, 0.3f);
+  wood(C::kSpur, 5.0f, 0.0025f, 0.6f, true, 0.012f, 0.3f);
+  wood(C::kCane, 4.0f, 0.002f, 0.9f, false, 0.01f, 0.4f);
+  wood(C::kNode, 1.0f, 0.0015f, 0.8f, false, 0.005f, 0.3f);
+  wood(C::kWire, 10.0f, 0.002f, 0.25f, false, 0.03f, 0.1f);
+  wood(C::kPost, 10.0f, 0.004f, 0.5f, true, 0.05f, 0.3f);
+  wood(C::kStem, 6.0f, 0.002f, 0.6f, false, 0.012f, 0.25f);
+  wood(C::kPetiole, 5.0f, 0.0015f, 0.5f, false, 0.01f, 0.2f);
+  patterned(C::kLeaf, Pattern::kLeaf);
+  patterned(C::kFruit, Pattern::kFruit);
+  patterned(C::kPot, Pattern::kPot);
+  patterned(C::kGround, Pattern::kGround);
   return l;
 }
 
@@ -351,9 +354,9 @@ inline void LightPoints(Points& p, const Vec3f& o, float f, const Vec3f& sun, Po
     const float side = cos_view > 0.0f ? -1.0f : 1.0f;
     const float sun_in = PositivePart(side * (nx * sun.x() + ny * sun.y() + nz * sun.z()));
     const float up = 0.5f + 0.5f * side * nz;
-    light.r[i] = kSunLight.r * sun_in + kBounceLight.r + up * (kSkyLight.r - kBounceLight.r);
-    light.g[i] = kSunLight.g * sun_in + kBounceLight.g + up * (kSkyLight.g - kBounceLight.g);
-    light.b[i] = kSunLight.b * sun_in + kBounceLight.b + up * (kSkyLight.b - kBounceLight.b);
+    light.r[i] = kSun.r * sun_in + kBounce.r + up * (kSky.r - kBounce.r);
+    light.g[i] = kSun.g * sun_in + kBounce.g + up * (kSky.g - kBounce.g);
+    light.b[i] = kSun.b * sun_in + kBounce.b + up * (kSky.b - kBounce.b);
     // Pixels per metre on the surface, for fading detail they cannot resolve.
     p.resolution[i] = (0.2f + PositivePart(std::abs(cos_view) - 0.2f)) * inv_len_d[i] * f / p.t[i];
   }
@@ -1009,7 +1012,7 @@ struct EmbreeRenderer::Impl {
   // What the ray of pixel (u, v) (or of a sub-sample of it) along d sees
   // when it hits nothing: the grid's backdrop, or the far rows.
   Colour Background(const View& view, const BackgroundGrid& background, int u, int v, const Vec3f& d) const {
-    if (!params.texture) return kFlatSky;
+    if (!params.texture) return kPlainSky;
     float ez = 0.0f;
     Colour c = background.At(u, v, &ez);
     if (BackgroundGrid::NearFarRows(ez)) textures.FarRows(d, &c);
@@ -1298,7 +1301,7 @@ void EmbreeRenderer::Render(const Pose& X_WC, const CameraIntrinsics& camera,
           sky_pixel[k] = pixel[k];
           any_sky = true;
           if (!textured) {
-            sky.Set(size_t(k), kFlatSky);
+            sky.Set(size_t(k), kPlainSky);
           } else if (BackgroundGrid::NearFarRows(sky_ez[k])) {
             Colour rows;
             if (impl_->textures.FarRows(DirOf(packet, k), &rows)) sky.Set(size_t(k), rows);

@@ -1,6 +1,8 @@
 // Renderer parity (issue 5, "what it must show" 2): the same scene and pose
 // rendered by Embree and by MuJoCo/OSMesa agree where both see a surface away
 // from edges: median |depth difference| < 1 mm, labels equal on >= 98 %.
+// Their RGB images agree too, against Embree's without texture: both take
+// albedos and light from sim/appearance.h.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -232,6 +234,71 @@ TEST(RendererParity, GrownVineAgrees) {
               100.0 * min_label_agreement, worst.compared, worst.plant_pixels);
   RecordProperty("vine_worst_median_depth_diff_mm", std::to_string(1e3 * worst.median_depth_diff));
   RecordProperty("vine_min_label_agreement", std::to_string(min_label_agreement));
+}
+
+// RGB where both renderers see the same class away from edges: the largest
+// channel difference per pixel (grey levels); and where both see nothing.
+struct RgbParity {
+  size_t compared = 0, sky = 0, sky_equal = 0;
+  double median = 0, p95 = 0;
+};
+
+RgbParity CompareRgb(const RenderedFrame& embree, const RenderedFrame& mujoco) {
+  const std::vector<bool> edge_e = EdgeMask(embree), edge_m = EdgeMask(mujoco);
+  RgbParity p;
+  std::vector<double> diff;
+  for (int v = 0; v < embree.rgb.height; ++v) {
+    for (int u = 0; u < embree.rgb.width; ++u) {
+      const size_t i = size_t(v) * embree.rgb.width + u;
+      if (edge_e[i] || edge_m[i]) continue;
+      const Rgb8 a = embree.rgb.at(u, v), b = mujoco.rgb.at(u, v);
+      const int d = std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+      const uint8_t cls = embree.semantic.at(u, v);
+      if (cls == ToId(SemanticClass::kBackground) && mujoco.semantic.at(u, v) == cls) {
+        ++p.sky;
+        p.sky_equal += d == 0;
+      } else if (cls == mujoco.semantic.at(u, v)) {
+        ++p.compared;
+        diff.push_back(d);
+      }
+    }
+  }
+  p.median = Median(diff);
+  p.p95 = Quantile(diff, 0.95);
+  return p;
+}
+
+TEST(RendererParity, RgbAgreesWithEmbreeWithoutTexture) {
+  EmbreeRendererParams flat;
+  flat.texture = false;
+  const CameraIntrinsics camera = CameraParams{}.Intrinsics();
+  struct View {
+    std::string name;
+    Scene scene;
+    Pose X_WC;
+  };
+  const plants::PlantModel plant =
+      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+  std::vector<Vec3> targets;
+  for (const auto& region : plant.regions) targets.push_back(region.anchor);
+  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  ASSERT_GT(poses.size(), 3u);
+  const Scene vine = AssembleScene(SceneParams{}, plant);
+  for (const View& view : {View{"simple_side", SimpleScene(), LookAt(Vec3(0.15, 0.45, 0.75), Vec3(0.1, 0.0, 0.65))},
+                           View{"simple_above", SimpleScene(), LookAt(Vec3(0.15, 0.40, 1.05), Vec3(0.1, 0.0, 0.5))},
+                           View{"vine_view0", vine, poses[0].X_WC}, View{"vine_view3", vine, poses[3].X_WC}}) {
+    const RenderedFrame e = EmbreeRenderer(view.scene, flat).Render(view.X_WC, camera);
+    const RenderedFrame m = MujocoRenderer(view.scene, camera).Render(view.X_WC);
+    const RgbParity p = CompareRgb(e, m);
+    std::printf("[parity] rgb %s: compared=%zu median=%.1f p95=%.1f sky=%zu sky_equal=%zu\n",
+                view.name.c_str(), p.compared, p.median, p.p95, p.sky, p.sky_equal);
+    RecordProperty(view.name + "_rgb_median", std::to_string(p.median));
+    RecordProperty(view.name + "_rgb_p95", std::to_string(p.p95));
+    EXPECT_GE(p.compared, 5000u) << view.name;
+    EXPECT_LE(p.median, 2.0) << view.name;
+    EXPECT_LE(p.p95, 8.0) << view.name;
+    EXPECT_EQ(p.sky_equal, p.sky) << view.name;
+  }
 }
 
 }  // namespace
