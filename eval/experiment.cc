@@ -5,7 +5,6 @@
 #include "core/rng.h"
 #include "eval/figures.h"
 #include "sim/dataset.h"
-#include "sim/renderer.h"
 
 namespace pb::eval {
 namespace {
@@ -53,14 +52,13 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
 
   t0 = Clock::now();
   const sim::Scene scene = sim::AssembleScene(config.scene, plant, grown.neighbours);
-  const sim::EmbreeRenderer renderer(scene, config.sensors.renderer);
   const std::vector<Vec3> targets = config.trajectory.type == "file"
                                         ? std::vector<Vec3>{}
                                         : sim::TrajectoryTargets(config.trajectory, plant);
   const auto trajectory = sim::MakeTrajectory(config.trajectory, targets,
                                               Rng::Stream(config.seed, uint64_t(index), "trajectory"));
   Rng sensor_rng = Rng::Stream(config.seed, uint64_t(index), "sensors");
-  const sim::Dataset dataset = sim::RenderDataset(renderer, config.sensors, trajectory, sensor_rng);
+  const sim::Dataset dataset = sim::RenderDataset(scene, config.sensors, trajectory, sensor_rng);
   ep.timing_s["render"] = Seconds(t0);
   ep.frames = int(dataset.sensors.frames.size());
 

@@ -12,7 +12,6 @@
 #include "plants/grapevine.h"
 #include "sim/camera.h"
 #include "sim/dataset_io.h"
-#include "sim/renderer.h"
 
 namespace pb::eval {
 namespace {
@@ -77,7 +76,6 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
       GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed,
                       /*episode=*/0);
   const sim::Scene scene = sim::AssembleScene(config.scene, plants.target, plants.neighbours);
-  const sim::EmbreeRenderer renderer(scene, config.sensors.renderer);
   const std::vector<Vec3> targets = config.trajectory.type == "file"
                                         ? std::vector<Vec3>{}
                                         : sim::TrajectoryTargets(config.trajectory, plants.target);
@@ -88,7 +86,7 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
                      "' gives nothing to scan (the plant has no pruning regions); choose another "
                      "target");
   Rng sensor_rng = Rng::Stream(config.seed, 0, "sensors");
-  const sim::Dataset dataset = sim::RenderDataset(renderer, config.sensors, poses, sensor_rng);
+  const sim::Dataset dataset = sim::RenderDataset(scene, config.sensors, poses, sensor_rng);
 
   sim::WriteDatasetFiles(staged.path(), dataset, sim::CameraInfo::From(config.sensors.camera),
                          plants.target, plants.neighbours);

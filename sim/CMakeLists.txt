@@ -9,6 +9,6 @@ target_sources(prunebench_sim PRIVATE mujoco_renderer.cc)
 target_link_libraries(prunebench_sim PRIVATE mujoco::mujoco OSMesa)
 # Sensor error models: depth, segmentation output, reported poses.
 target_sources(prunebench_sim PRIVATE
-  depth_noise.cc segmentation_noise.cc pose_noise.cc sensor_model.cc)
+  depth_noise.cc segmentation_noise.cc pose_noise.cc scene_renderer.cc sensor_model.cc)
 # Datasets on disk (DESIGN.md section 4).
 target_sources(prunebench_sim PRIVATE dataset_io.cc)

@@ -37,6 +37,15 @@ struct MujocoRendererParams {
   int min_slices = 12;            // fewest facets around capsules and spheres
   int min_stacks = 6;             // fewest facets pole to pole (even)
 
+  template <class A>
+  void Visit(A& a) {
+    a("max_axis_error", max_axis_error, "farthest a skeleton point may lie off its capsule's axis (m)",
+      Range{0.0, 0.01});
+    a("max_radius_step", max_radius_step, "largest radius spread within one capsule (m)", Range{1e-6, 0.01});
+    a("max_facet_sag", max_facet_sag, "deepest a facet may lie inside the surface (m)", Range{1e-6, 0.01});
+    a("min_slices", min_slices, "fewest facets around capsules and spheres", Range{3, 128});
+    a("min_stacks", min_stacks, "fewest facets pole to pole (even)", Range{2, 64});
+  }
   // Throws InputError naming the field.
   void Validate() const;
 };

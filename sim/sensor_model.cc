@@ -13,9 +13,10 @@ SensorParams IdealSensors(const SensorParams& sensors) {
   return ideal;
 }
 
-Dataset RenderDataset(const EmbreeRenderer& renderer, const SensorParams& sensors,
+Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
                       const std::vector<TimedPose>& trajectory, Rng& rng) {
   const CameraIntrinsics camera = sensors.camera.Intrinsics();
+  SceneRenderer renderer(scene, camera, sensors.renderer);
   Rng depth_rng = rng.Fork("depth");
   Rng segmentation_rng = rng.Fork("segmentation");
   Rng pose_rng = rng.Fork("pose");
@@ -32,7 +33,7 @@ Dataset RenderDataset(const EmbreeRenderer& renderer, const SensorParams& sensor
   dataset.semantic.reserve(trajectory.size());
   dataset.instance.reserve(trajectory.size());
   for (size_t k = 0; k < trajectory.size(); ++k) {
-    RenderedFrame rendered = renderer.Render(trajectory[k].X_WC, camera);
+    RenderedFrame rendered = renderer.Render(trajectory[k].X_WC);
     SensorFrame frame;
     frame.timestamp = trajectory[k].t;
     frame.X_WC = reported[k];

@@ -10,7 +10,8 @@
 #include "sim/camera.h"
 #include "sim/dataset.h"
 #include "sim/pose_noise.h"
-#include "sim/renderer.h"
+#include "sim/scene.h"
+#include "sim/scene_renderer.h"
 #include "sim/segmentation_noise.h"
 #include "sim/trajectory.h"
 
@@ -23,14 +24,14 @@ struct SensorParams {
   CameraParams camera;
   SegmentationParams segmentation;
   PoseNoiseParams pose;
-  EmbreeRendererParams renderer;  // image formation, not noise: the ideal twin keeps it
+  RendererParams renderer;  // image formation, not noise: the ideal twin keeps it
 
   template <class A>
   void Visit(A& a) {
     a("camera", camera, "camera and its depth error model");
     a("segmentation", segmentation, "segmentation network output model");
     a("pose", pose, "reported pose model");
-    a("renderer", renderer, "Embree renderer: sub-pixel samples at thin structures, RGB texture");
+    a("renderer", renderer, "renderer: engine, and Embree's sub-pixel samples and RGB texture");
   }
 };
 
@@ -41,12 +42,13 @@ struct SensorParams {
 // Running an episode with it instead shows what the sensor errors cost.
 SensorParams IdealSensors(const SensorParams& sensors);
 
-// Renders every pose and applies the sensor models: noisy depth, predicted
-// segmentation and confidence, reported poses; the true labels and poses are
-// kept for evaluation. Depth, segmentation and poses draw from their own
-// streams forked from `rng` ("depth", "segmentation", "pose"), so changing
-// one model never changes another's numbers.
-Dataset RenderDataset(const EmbreeRenderer& renderer, const SensorParams& sensors,
+// Renders every pose of `scene` with the camera and renderer of `sensors`
+// and applies the sensor models: noisy depth, predicted segmentation and
+// confidence, reported poses; the true labels and poses are kept for
+// evaluation. Depth, segmentation and poses draw from their own streams
+// forked from `rng` ("depth", "segmentation", "pose"), so changing one model
+// never changes another's numbers.
+Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
                       const std::vector<TimedPose>& trajectory, Rng& rng);
 
 }  // namespace pb::sim

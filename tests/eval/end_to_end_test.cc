@@ -36,6 +36,25 @@ TEST(EndToEnd, SameSeedSameBytesOtherSeedOtherPlants) {
   EXPECT_NE(EpisodesCsv(a), EpisodesCsv(c));
 }
 
+// The MuJoCo renderer as the source of the frames instead of Embree: the
+// same pipeline on an independent rendering of the same scenes proposes the
+// same cuts to within a millimetre (a check on both renderers and on the
+// pipeline's dependence on one of them).
+TEST(EndToEnd, MujocoFramesGiveTheSameCuts) {
+  const ExperimentConfig embree = SmallConfig(11);
+  ExperimentConfig mujoco = embree;
+  mujoco.sensors.renderer.engine = "mujoco";
+  const ExperimentResult e = RunExperiment(embree, "", nullptr);
+  const ExperimentResult m = RunExperiment(mujoco, "", nullptr);
+  EXPECT_EQ(m.metrics.at("truth_cuts"), e.metrics.at("truth_cuts"));
+  EXPECT_GE(m.metrics.at("cut_precision"), 0.95);
+  EXPECT_GE(m.metrics.at("cut_recall"), 0.95);
+  EXPECT_GE(m.metrics.at("cut_type_accuracy"), 0.95);
+  EXPECT_NEAR(m.metrics.at("cut_error_mm_median"), e.metrics.at("cut_error_mm_median"), 1.0);
+  RecordProperty("mujoco_cut_error_mm_median", std::to_string(m.metrics.at("cut_error_mm_median")));
+  RecordProperty("embree_cut_error_mm_median", std::to_string(e.metrics.at("cut_error_mm_median")));
+}
+
 // Issue 4's acceptance: the pepper paper's task with ideal sensors. The
 // lowest petiole's proposed cut lies within 10 mm of the true one in at
 // least 90 % of the episodes (10 plants here; the experiment file runs 20).

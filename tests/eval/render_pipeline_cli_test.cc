@@ -14,6 +14,7 @@
 #include "tests/eval/run_prunebench.h"
 
 #include "core/file_io.h"
+#include "core/image_io.h"
 #include "core/tum.h"
 
 namespace fs = std::filesystem;
@@ -149,6 +150,33 @@ TEST_F(RenderPipelineCli, RendererKeysReachTheRenderer) {
   const Result bad = Prunebench("render " + kScene + " renderer.thin_px=0.1 --out " + Out("bad"));
   EXPECT_EQ(bad.code, 2) << bad.output;
   ExpectMentions(bad, {"renderer.thin_px", "0.1"});
+  ExpectNoOutput(Out("bad"));
+}
+
+TEST_F(RenderPipelineCli, TheMujocoEngineWritesTheSameDatasetLayout) {
+  // renderer.engine=mujoco renders the same scene independently: the same
+  // files, and labels that agree with Embree's on most pixels. Whole images
+  // at 212 x 120, where edges (and canes under a pixel wide, which only
+  // Embree supersamples) are a large share: 95-96 % agree; sim_parity_test
+  // compares away from edges at full size (100 %).
+  ASSERT_EQ(render_.code, 0) << render_.output;
+  const Result r = Prunebench("render " + kScene + " " + kSmall + " renderer.engine=mujoco --out " + Out("mj"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path mj = Out("mj");
+  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "semantic", "instance"})
+    EXPECT_TRUE(fs::exists(mj / sub / "000014.png")) << sub;
+  EXPECT_NE(pb::ReadTextFile(mj / "config.resolved.yaml").find("engine: mujoco"), std::string::npos);
+  for (const char* frame : {"000000.png", "000007.png", "000014.png"}) {
+    const pb::Image<uint8_t> a = pb::ReadPngGray8(Dataset() / "semantic" / frame);
+    const pb::Image<uint8_t> b = pb::ReadPngGray8(mj / "semantic" / frame);
+    ASSERT_EQ(a.data.size(), b.data.size());
+    size_t equal = 0;
+    for (size_t i = 0; i < a.data.size(); ++i) equal += a.data[i] == b.data[i];
+    EXPECT_GE(double(equal) / double(a.data.size()), 0.93) << frame;
+  }
+  const Result bad = Prunebench("render " + kScene + " renderer.engine=optix --out " + Out("bad"));
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  ExpectMentions(bad, {"renderer.engine", "optix", "mujoco"});
   ExpectNoOutput(Out("bad"));
 }
 

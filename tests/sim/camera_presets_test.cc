@@ -196,11 +196,10 @@ struct SmallScan {
 
 TEST(RenderDataset, IdealSensorsReproduceTheIdealDataset) {
   const SmallScan scan;
-  const EmbreeRenderer renderer(scan.scene);
   Rng rng(1);
   const SensorParams ideal;
-  const Dataset a = RenderDataset(renderer, ideal, scan.trajectory, rng);
-  const Dataset b = RenderIdealDataset(renderer, ideal.camera.Intrinsics(), scan.trajectory);
+  const Dataset a = RenderDataset(scan.scene, ideal, scan.trajectory, rng);
+  const Dataset b = RenderIdealDataset(EmbreeRenderer(scan.scene), ideal.camera.Intrinsics(), scan.trajectory);
   ASSERT_EQ(a.sensors.frames.size(), b.sensors.frames.size());
   for (size_t i = 0; i < a.sensors.frames.size(); ++i) {
     EXPECT_EQ(a.sensors.frames[i].depth.data, b.sensors.frames[i].depth.data);
@@ -213,14 +212,13 @@ TEST(RenderDataset, IdealSensorsReproduceTheIdealDataset) {
 
 TEST(RenderDataset, RealisticSensorsAreSeededAndUseOneStreamPerModel) {
   const SmallScan scan;
-  const EmbreeRenderer renderer(scan.scene);
   SensorParams real;
   real.camera = CameraParams::FromPreset("realsense_d405");
   real.segmentation = SegmentationParams::FromPreset("vid2cuts_ddrnet");
   real.pose = PoseNoiseParams::FromPreset("odometry");
   Rng r1(7), r2(7);
-  const Dataset a = RenderDataset(renderer, real, scan.trajectory, r1);
-  const Dataset b = RenderDataset(renderer, real, scan.trajectory, r2);
+  const Dataset a = RenderDataset(scan.scene, real, scan.trajectory, r1);
+  const Dataset b = RenderDataset(scan.scene, real, scan.trajectory, r2);
   ASSERT_EQ(a.sensors.frames.size(), scan.trajectory.size());
   EXPECT_EQ(a.sensors.camera.width, 848);
   for (size_t i = 0; i < a.sensors.frames.size(); ++i) {
@@ -239,7 +237,7 @@ TEST(RenderDataset, RealisticSensorsAreSeededAndUseOneStreamPerModel) {
   SensorParams other = real;
   other.segmentation = SegmentationParams::FromPreset("moderate");
   Rng r3(7);
-  const Dataset c = RenderDataset(renderer, other, scan.trajectory, r3);
+  const Dataset c = RenderDataset(scan.scene, other, scan.trajectory, r3);
   for (size_t i = 0; i < c.sensors.frames.size(); ++i) {
     EXPECT_EQ(c.sensors.frames[i].depth.data, a.sensors.frames[i].depth.data);
     EXPECT_TRUE(c.sensors.frames[i].X_WC.matrix() == a.sensors.frames[i].X_WC.matrix());

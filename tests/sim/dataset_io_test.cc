@@ -59,7 +59,7 @@ const Fixture& Shared() {
     scene.neighbours_in_row = 1;  // a neighbour's truth file too
     for (const Vec3& offset : NeighbourOffsets(scene, f->plant))
       f->neighbours.push_back(plants::Translated(plants::GrowGrapevine({}, f->rules, 12), offset));
-    const EmbreeRenderer renderer(AssembleScene(scene, f->plant, f->neighbours));
+    const Scene assembled = AssembleScene(scene, f->plant, f->neighbours);
     // A realistic sensor: stereo depth noise, reported poses off the truth.
     SensorParams sensors;
     sensors.camera = CameraParams::FromPreset("realsense_d405");
@@ -73,7 +73,7 @@ const Fixture& Shared() {
     for (const auto& r : f->plant.regions) targets.push_back(r.anchor);
     targets.resize(std::min<size_t>(targets.size(), 2));
     Rng rng(5);
-    f->dataset = RenderDataset(renderer, sensors, MakeTrajectory(tp, targets), rng);
+    f->dataset = RenderDataset(assembled, sensors, MakeTrajectory(tp, targets), rng);
     f->dir = fs::temp_directory_path() / "pb_dataset_io_test";
     fs::remove_all(f->dir);
     WriteDataset(f->dir, f->dataset, CameraInfo::From(sensors.camera), f->plant, f->neighbours);
