@@ -198,12 +198,9 @@ TEST(RendererParity, SimpleSceneAgrees) {
 // A full grown vine (seed 1, default parameters, default trellis) from every
 // view of its scan trajectory.
 TEST(RendererParity, GrownVineAgrees) {
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
-  const Scene scene = AssembleScene(SceneParams{}, plant);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
-  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  const testing::VineScan vine = testing::GrownVineScan();
+  const Scene& scene = vine.scene;
+  const std::vector<TimedPose>& poses = vine.poses;
   ASSERT_FALSE(poses.empty());
   const CameraIntrinsics camera = CameraParams{}.Intrinsics();
   const EmbreeRenderer embree(scene);
@@ -277,13 +274,10 @@ TEST(RendererParity, RgbAgreesWithEmbreeWithoutTexture) {
     Scene scene;
     Pose X_WC;
   };
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
-  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  const testing::VineScan scan = testing::GrownVineScan();
+  const std::vector<TimedPose>& poses = scan.poses;
   ASSERT_GT(poses.size(), 3u);
-  const Scene vine = AssembleScene(SceneParams{}, plant);
+  const Scene& vine = scan.scene;
   for (const View& view : {View{"simple_side", SimpleScene(), LookAt(Vec3(0.15, 0.45, 0.75), Vec3(0.1, 0.0, 0.65))},
                            View{"simple_above", SimpleScene(), LookAt(Vec3(0.15, 0.40, 1.05), Vec3(0.1, 0.0, 0.5))},
                            View{"vine_view0", vine, poses[0].X_WC}, View{"vine_view3", vine, poses[3].X_WC}}) {

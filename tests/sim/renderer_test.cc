@@ -543,12 +543,9 @@ TEST(EmbreeRenderer, SurfaceColourIsTheSameFromEveryView) {
 TEST(EmbreeRenderer, TexturedVineRendersByteIdentically) {
   // Same scene, same pose: the same bytes, from a second renderer and after
   // rendering other views (no state carries over between frames).
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
-  const Scene scene = AssembleScene(SceneParams{}, plant);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
-  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  const testing::VineScan vine = testing::GrownVineScan();
+  const Scene& scene = vine.scene;
+  const std::vector<TimedPose>& poses = vine.poses;
   ASSERT_GE(poses.size(), 2u);
   const CameraIntrinsics k = CameraParams{}.Intrinsics();
   const EmbreeRenderer first(scene), second(scene);

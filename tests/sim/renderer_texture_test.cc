@@ -114,12 +114,9 @@ TEST(EmbreeRendererTexture, CornerDetectorsFindFeaturesOnAVine) {
   // A full grown vine with its trellis and ground from the first view of its
   // scan: FAST and ORB find many features, most of them thanks to the
   // texture, and many on the plant itself.
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
-  const Scene scene = AssembleScene(SceneParams{}, plant);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
-  const std::vector<TimedPose> poses = MakeTrajectory(TrajectoryParams{}, targets);
+  const testing::VineScan vine = testing::GrownVineScan();
+  const Scene& scene = vine.scene;
+  const std::vector<TimedPose>& poses = vine.poses;
   ASSERT_FALSE(poses.empty());
   const CameraIntrinsics camera = CameraParams{}.Intrinsics();
   const Views views = RenderBoth(scene, poses[0].X_WC, camera);
@@ -211,15 +208,12 @@ TEST(EmbreeRendererTexture, OrbOdometryRecoversTheMotionBetweenScanFrames) {
   // tenth step: ORB matches alone bring each step's motion back within
   // 3 mm and 0.3 deg. (Canes against sky and ground give flat albedo
   // corners too, so here texture adds matches rather than making them.)
-  const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
-  const Scene scene = AssembleScene(SceneParams{}, plant);
-  std::vector<Vec3> targets;
-  for (const auto& region : plant.regions) targets.push_back(region.anchor);
   TrajectoryParams zigzag;
   zigzag.type = "zigzag";
   zigzag.frame_rate = 5.0;
-  const std::vector<TimedPose> poses = MakeTrajectory(zigzag, targets);
+  const testing::VineScan vine = testing::GrownVineScan(zigzag);
+  const Scene& scene = vine.scene;
+  const std::vector<TimedPose>& poses = vine.poses;
   const CameraIntrinsics camera = CameraParams{}.Intrinsics();
   const EmbreeRenderer textured(scene);
   EmbreeRendererParams flat_params;

@@ -2,11 +2,14 @@
 #pragma once
 
 #include <numbers>
+#include <vector>
 
 #include "core/camera.h"
 #include "core/image.h"
+#include "plants/grapevine.h"
 #include "plants/plant_model.h"
 #include "sim/scene.h"
+#include "sim/trajectory.h"
 
 namespace pb::sim::testing {
 
@@ -52,6 +55,24 @@ inline plants::Organ NodeOrgan(int id, int parent, const Vec3& position, double 
   o.radius = radius;
   o.bud_direction = bud_direction;
   return o;
+}
+
+// A full grown vine (seed 1, default parameters and rules) in the default
+// scene, and the poses of `trajectory` around its pruning regions.
+struct VineScan {
+  plants::PlantModel plant;
+  Scene scene;
+  std::vector<TimedPose> poses;
+};
+
+inline VineScan GrownVineScan(const TrajectoryParams& trajectory = {}) {
+  VineScan v;
+  v.plant = plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+  v.scene = AssembleScene(SceneParams{}, v.plant);
+  std::vector<Vec3> targets;
+  for (const auto& region : v.plant.regions) targets.push_back(region.anchor);
+  v.poses = MakeTrajectory(trajectory, targets);
+  return v;
 }
 
 }  // namespace pb::sim::testing
