@@ -997,7 +997,8 @@ struct EmbreeRenderer::Impl {
   void QueueHit(ShadingQueue& shading, const View& view, const RTCRayHit16& packet, int k, Target target) const {
     const Geometry& g = geometries[packet.hit.geomID[k]];
     const unsigned prim = packet.hit.primID[k];
-    // The nearest point of the axis, for wood grain along it.
+    // The nearest point of the axis, for wood grain along it; meshes of a
+    // wood class (posts) have their grain vertical, along a vertical axis.
     Vec3f axis = Vec3f::Zero();
     if (g.shape == Shape::kTube) {
       const Vec3f p = view.o + packet.ray.tfar[k] * DirOf(packet, k);
@@ -1005,6 +1006,8 @@ struct EmbreeRenderer::Impl {
       axis = g.a[prim] + Clamp01((p - g.a[prim]).dot(ab) * g.inv_length2[prim]) * ab;
     } else if (g.shape == Shape::kSphere) {
       axis = g.a[prim];
+    } else {
+      axis.z() = view.o.z() + packet.ray.tfar[k] * packet.ray.dir_z[k];
     }
     shading.Add(packet, k, g.cls[prim], axis, target);
   }

@@ -147,7 +147,7 @@ void AddPot(const plants::Pot& pot, Scene* scene) {
   scene->meshes.push_back(std::move(soil));
 }
 
-// A closed cylinder standing on the ground (a pot).
+// A closed cylinder standing on the ground (a pot, a post).
 Mesh Cylinder(const Vec3& base, double radius, double height, SemanticClass cls) {
   Mesh m;
   m.cls = ToId(cls);
@@ -193,13 +193,10 @@ void AddTrellis(const plants::Trellis& trellis, const std::vector<double>& rows,
       wire.cls = ToId(SemanticClass::kWire);
       scene->tubes.push_back(std::move(wire));
     }
+    // Posts are flat-topped round timber: triangles, as the ground is.
     for (double x : plants::PostPositions(trellis, x_lo, x_hi)) {
-      Tube post;
-      const float r = float(0.5 * trellis.post_diameter);
-      post.points = {Eigen::Vector4f(float(x), float(row), 0.0f, r),
-                     Eigen::Vector4f(float(x), float(row), float(trellis.post_height), r)};
-      post.cls = ToId(SemanticClass::kPost);
-      scene->tubes.push_back(std::move(post));
+      scene->meshes.push_back(
+          Cylinder(Vec3(x, row, 0.0), 0.5 * trellis.post_diameter, trellis.post_height, SemanticClass::kPost));
     }
   }
 }

@@ -124,15 +124,27 @@ TEST(AssembleScene, TrellisWiresRunAlongTheRowWithPostsBetweenVines) {
                                               0.5 * t.wires[0].diameter);
   EXPECT_GE(lowest_gap, -1e-6);
   EXPECT_LT(lowest_gap, 0.002);
-  const auto posts = TubesOf(scene, SemanticClass::kPost);
+  // Posts: closed triangle cylinders of the post's diameter from the ground
+  // to its height, at the post positions.
+  EXPECT_TRUE(TubesOf(scene, SemanticClass::kPost).empty());
+  std::vector<const Mesh*> posts;
+  for (const Mesh& m : scene.meshes)
+    if (m.cls == ToId(SemanticClass::kPost)) posts.push_back(&m);
   const auto xs = plants::PostPositions(t, -0.5 * params.row_length, 0.5 * params.row_length);
   ASSERT_EQ(posts.size(), xs.size());
   ASSERT_FALSE(posts.empty());
   for (size_t k = 0; k < posts.size(); ++k) {
     EXPECT_EQ(posts[k]->instance, 0);
-    EXPECT_NEAR(posts[k]->points[0].x(), xs[k], 1e-5);
-    EXPECT_FLOAT_EQ(posts[k]->points[0].z(), 0.0f);
-    EXPECT_NEAR(posts[k]->points[1].z(), t.post_height, 1e-5);
+    const Vec3f top_centre = posts[k]->vertices.back();  // the cap's centre closes the vertex list
+    EXPECT_NEAR(top_centre.x(), xs[k], 1e-5);
+    EXPECT_NEAR(top_centre.z(), t.post_height, 1e-5);
+    float z_lo = 1e9f;
+    for (size_t i = 0; i + 1 < posts[k]->vertices.size(); ++i) {
+      const Vec3f& v = posts[k]->vertices[i];
+      z_lo = std::min(z_lo, v.z());
+      EXPECT_NEAR(std::hypot(v.x() - top_centre.x(), v.y() - top_centre.y()), 0.5 * t.post_diameter, 1e-5);
+    }
+    EXPECT_FLOAT_EQ(z_lo, 0.0f);
   }
   // A post half a vine spacing from the vine, then one every vines_per_post
   // vines; none touches the vine's wood.
@@ -154,8 +166,11 @@ TEST(AssembleScene, PottedVinesStandInAPot) {
   SceneParams params;
   params.ground = false;
   const Scene scene = AssembleScene(params, vine);
-  ASSERT_EQ(scene.meshes.size(), 1u);
-  const Mesh& pot = scene.meshes[0];
+  std::vector<const Mesh*> pots;
+  for (const Mesh& m : scene.meshes)
+    if (m.cls != ToId(SemanticClass::kPost)) pots.push_back(&m);
+  ASSERT_EQ(pots.size(), 1u);
+  const Mesh& pot = *pots[0];
   EXPECT_EQ(pot.cls, ToId(SemanticClass::kPot));
   float top = 0, reach = 0;
   const Vec3 foot = vine.organs[0].skeleton.front().head<3>();
@@ -239,6 +254,7 @@ TEST(AssembleScene, NoTrellisWithoutOneAndGroundAtZeroWhenAsked) {
   const Scene scene = AssembleScene(params, plant);
   EXPECT_EQ(FindTube(scene, SemanticClass::kWire), nullptr);
   EXPECT_EQ(FindTube(scene, SemanticClass::kPost), nullptr);
+  for (const Mesh& m : scene.meshes) EXPECT_NE(m.cls, ToId(SemanticClass::kPost));
 
   ASSERT_EQ(scene.meshes.size(), 1u);
   const Mesh& ground = scene.meshes[0];
