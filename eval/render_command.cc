@@ -12,6 +12,7 @@
 #include "plants/grapevine.h"
 #include "sim/camera.h"
 #include "sim/dataset_io.h"
+#include "sim/sensor_model.h"
 
 namespace pb::eval {
 namespace {
@@ -85,17 +86,30 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
     throw InputError(file + ": trajectory.target = '" + config.trajectory.target +
                      "' gives nothing to scan (the plant has no pruning regions); choose another "
                      "target");
+  // Frames go to disk as they are rendered: a long scan (thousands of
+  // frames at a camera's rate) never sits in memory, and a line every few
+  // seconds says how far it is.
   Rng sensor_rng = Rng::Stream(config.seed, 0, "sensors");
-  const sim::Dataset dataset = sim::RenderDataset(scene, config.sensors, poses, sensor_rng);
-
-  sim::WriteDatasetFiles(staged.path(), dataset, sim::CameraInfo::From(config.sensors.camera),
-                         plants.target, plants.neighbours);
+  const CameraIntrinsics intrinsics = config.sensors.camera.Intrinsics();
+  sim::DatasetWriter writer(staged.path(), intrinsics, sim::CameraInfo::From(config.sensors.camera));
+  auto last_line = std::chrono::steady_clock::now();
+  sim::RenderFrames(scene, config.sensors, poses, sensor_rng, [&](size_t k, sim::DatasetFrame&& frame) {
+    writer.Add(frame.sensors, frame.X_WC_true, frame.semantic, frame.instance);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_line >= std::chrono::seconds(5) && k + 1 < poses.size()) {
+      std::printf("  %s: %zu/%zu frames rendered and written (%.0f s)\n", config.name.c_str(), k + 1,
+                  poses.size(), std::chrono::duration<double>(now - t0).count());
+      std::fflush(stdout);
+      last_line = now;
+    }
+  });
+  writer.Finish(plants.target, plants.neighbours);
   WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
   if (preview)
     WriteTrajectoryPreview(staged.path() / "trajectory_preview.png",
                            config.name + ": " + config.trajectory.type + " trajectory, camera " +
                                config.sensors.camera.preset,
-                           plants.target, plants.neighbours, targets, poses, dataset.sensors.camera);
+                           plants.target, plants.neighbours, targets, poses, intrinsics);
   staged.Publish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

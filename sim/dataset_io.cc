@@ -56,58 +56,68 @@ Json CameraJson(const CameraIntrinsics& camera, const CameraInfo& info) {
   return j;
 }
 
+DatasetWriter::DatasetWriter(const std::filesystem::path& dir, const CameraIntrinsics& camera,
+                             const CameraInfo& info)
+    : dir_(dir), camera_(camera), info_(info) {
+  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "semantic", "instance", "truth"})
+    MakeDir(dir_ / sub);
+}
+
+void DatasetWriter::Add(const SensorFrame& f, const Pose& X_WC_true, const LabelImage& semantic,
+                        const InstanceImage& instance) {
+  const size_t k = frames();
+  const std::string name = FrameName(k);
+  CheckSize(f.rgb, camera_, "rgb", k);
+  CheckSize(f.depth, camera_, "depth", k);
+  CheckSize(f.segmentation, camera_, "segmentation", k);
+  CheckSize(semantic, camera_, "semantic", k);
+  CheckSize(instance, camera_, "instance", k);
+  WritePng(dir_ / "rgb" / name, f.rgb);
+  WritePng(dir_ / "depth" / name, EncodeDepth(f.depth));
+  WritePng(dir_ / "segmentation" / name, f.segmentation);
+  // A frame without a confidence image means "certain", as the pipeline
+  // reads it; on disk every frame gets one.
+  if (f.confidence.empty()) {
+    WritePng(dir_ / "confidence" / name, ConfidenceImage(camera_.width, camera_.height, 255));
+  } else {
+    CheckSize(f.confidence, camera_, "confidence", k);
+    WritePng(dir_ / "confidence" / name, f.confidence);
+  }
+  WritePng(dir_ / "semantic" / name, semantic);
+  WritePng(dir_ / "instance" / name, instance);
+  rgb_list_.push_back({f.timestamp, "rgb/" + name});
+  depth_list_.push_back({f.timestamp, "depth/" + name});
+  truth_poses_.push_back({f.timestamp, X_WC_true});
+  reported_poses_.push_back({f.timestamp, f.X_WC});
+}
+
+void DatasetWriter::Finish(const plants::PlantModel& target, const Neighbours& neighbours) {
+  WriteTumList(dir_ / "rgb.txt", rgb_list_, "color images\nprunebench dataset");
+  WriteTumList(dir_ / "depth.txt", depth_list_,
+               "depth maps (16-bit, metres * 5000, 0 = no data); segmentation/, confidence/,\n"
+               "semantic/ and instance/ hold images of the same names\nprunebench dataset");
+  WriteTumPoses(dir_ / "groundtruth.txt", truth_poses_,
+                "true camera poses X_WC (camera to world, optical frame)\nprunebench dataset");
+  WriteTumPoses(dir_ / "odometry.txt", reported_poses_,
+                "reported camera poses X_WC (what the pipeline is told)\nprunebench dataset");
+  WriteFileAtomic(dir_ / "camera.json", DumpJson(CameraJson(camera_, info_)));
+  WriteFileAtomic(dir_ / "truth" / "plant.json", DumpJson(plants::PlantToJson(target)));
+  for (size_t k = 0; k < neighbours.size(); ++k)
+    WriteFileAtomic(dir_ / "truth" / ("neighbour_" + std::to_string(k + 1) + ".json"),
+                    DumpJson(plants::PlantToJson(neighbours[k])));
+}
+
 void WriteDatasetFiles(const std::filesystem::path& dir, const Dataset& dataset,
                        const CameraInfo& info, const plants::PlantModel& target,
                        const Neighbours& neighbours) {
   const auto& frames = dataset.sensors.frames;
-  const CameraIntrinsics& camera = dataset.sensors.camera;
   PB_CHECK(dataset.X_WC_true.size() == frames.size() && dataset.semantic.size() == frames.size() &&
                dataset.instance.size() == frames.size(),
            "a dataset needs true poses and labels for every frame");
-  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "semantic", "instance", "truth"})
-    MakeDir(dir / sub);
-
-  std::vector<StampedPath> rgb_list, depth_list;
-  std::vector<StampedPose> truth_poses, reported_poses;
-  for (size_t k = 0; k < frames.size(); ++k) {
-    const SensorFrame& f = frames[k];
-    const std::string name = FrameName(k);
-    CheckSize(f.rgb, camera, "rgb", k);
-    CheckSize(f.depth, camera, "depth", k);
-    CheckSize(f.segmentation, camera, "segmentation", k);
-    CheckSize(dataset.semantic[k], camera, "semantic", k);
-    CheckSize(dataset.instance[k], camera, "instance", k);
-    WritePng(dir / "rgb" / name, f.rgb);
-    WritePng(dir / "depth" / name, EncodeDepth(f.depth));
-    WritePng(dir / "segmentation" / name, f.segmentation);
-    // A frame without a confidence image means "certain", as the pipeline
-    // reads it; on disk every frame gets one.
-    if (f.confidence.empty()) {
-      WritePng(dir / "confidence" / name, ConfidenceImage(camera.width, camera.height, 255));
-    } else {
-      CheckSize(f.confidence, camera, "confidence", k);
-      WritePng(dir / "confidence" / name, f.confidence);
-    }
-    WritePng(dir / "semantic" / name, dataset.semantic[k]);
-    WritePng(dir / "instance" / name, dataset.instance[k]);
-    rgb_list.push_back({f.timestamp, "rgb/" + name});
-    depth_list.push_back({f.timestamp, "depth/" + name});
-    truth_poses.push_back({f.timestamp, dataset.X_WC_true[k]});
-    reported_poses.push_back({f.timestamp, f.X_WC});
-  }
-  WriteTumList(dir / "rgb.txt", rgb_list, "color images\nprunebench dataset");
-  WriteTumList(dir / "depth.txt", depth_list,
-               "depth maps (16-bit, metres * 5000, 0 = no data); segmentation/, confidence/,\n"
-               "semantic/ and instance/ hold images of the same names\nprunebench dataset");
-  WriteTumPoses(dir / "groundtruth.txt", truth_poses,
-                "true camera poses X_WC (camera to world, optical frame)\nprunebench dataset");
-  WriteTumPoses(dir / "odometry.txt", reported_poses,
-                "reported camera poses X_WC (what the pipeline is told)\nprunebench dataset");
-  WriteFileAtomic(dir / "camera.json", DumpJson(CameraJson(camera, info)));
-  WriteFileAtomic(dir / "truth" / "plant.json", DumpJson(plants::PlantToJson(target)));
-  for (size_t k = 0; k < neighbours.size(); ++k)
-    WriteFileAtomic(dir / "truth" / ("neighbour_" + std::to_string(k + 1) + ".json"),
-                    DumpJson(plants::PlantToJson(neighbours[k])));
+  DatasetWriter writer(dir, dataset.sensors.camera, info);
+  for (size_t k = 0; k < frames.size(); ++k)
+    writer.Add(frames[k], dataset.X_WC_true[k], dataset.semantic[k], dataset.instance[k]);
+  writer.Finish(target, neighbours);
 }
 
 void WriteDataset(const std::filesystem::path& dir, const Dataset& dataset, const CameraInfo& info,

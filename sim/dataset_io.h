@@ -23,6 +23,7 @@
 
 #include "core/camera.h"
 #include "core/file_io.h"
+#include "core/tum.h"
 #include "plants/plant_model.h"
 #include "sim/camera.h"
 #include "sim/dataset.h"
@@ -41,6 +42,25 @@ struct CameraInfo {
 // camera.json: {"width", "height", "fx", "fy", "cx", "cy", "depth_scale",
 // "min_depth", "max_depth", "preset", "depth_noise"}.
 Json CameraJson(const CameraIntrinsics& camera, const CameraInfo& info);
+
+// Writes a dataset into `dir` (which must exist and be empty) frame by
+// frame, so that a long scan need not be held in memory: Add each frame in
+// order, then Finish writes the lists, poses, camera.json and truth/.
+class DatasetWriter {
+ public:
+  DatasetWriter(const std::filesystem::path& dir, const CameraIntrinsics& camera, const CameraInfo& info);
+  void Add(const SensorFrame& frame, const Pose& X_WC_true, const LabelImage& semantic,
+           const InstanceImage& instance);
+  void Finish(const plants::PlantModel& target, const Neighbours& neighbours);
+  size_t frames() const { return rgb_list_.size(); }
+
+ private:
+  std::filesystem::path dir_;
+  CameraIntrinsics camera_;
+  CameraInfo info_;
+  std::vector<StampedPath> rgb_list_, depth_list_;
+  std::vector<StampedPose> truth_poses_, reported_poses_;
+};
 
 // Writes the dataset's files into `dir`, which must exist and be empty (for
 // callers that add files of their own before publishing the folder).

@@ -13,8 +13,8 @@ SensorParams IdealSensors(const SensorParams& sensors) {
   return ideal;
 }
 
-Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
-                      const std::vector<TimedPose>& trajectory, Rng& rng) {
+void RenderFrames(const Scene& scene, const SensorParams& sensors, const std::vector<TimedPose>& trajectory,
+                  Rng& rng, const FrameSink& sink) {
   const CameraIntrinsics camera = sensors.camera.Intrinsics();
   SceneRenderer renderer(scene, camera, sensors.renderer);
   Rng depth_rng = rng.Fork("depth");
@@ -23,29 +23,43 @@ Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
   DepthNoiseModel depth(sensors.camera.depth, camera);
   SegmentationErrorModel segmentation(sensors.segmentation, segmentation_rng.NextU64());
 
-  Dataset dataset;
-  dataset.sensors.camera = camera;
-  dataset.X_WC_true.reserve(trajectory.size());
-  for (const TimedPose& pose : trajectory) dataset.X_WC_true.push_back(pose.X_WC);
-  const std::vector<Pose> reported = ApplyPoseNoise(sensors.pose, dataset.X_WC_true, pose_rng);
+  std::vector<Pose> X_WC_true;
+  X_WC_true.reserve(trajectory.size());
+  for (const TimedPose& pose : trajectory) X_WC_true.push_back(pose.X_WC);
+  const std::vector<Pose> reported = ApplyPoseNoise(sensors.pose, X_WC_true, pose_rng);
 
+  RenderedFrame rendered;
+  for (size_t k = 0; k < trajectory.size(); ++k) {
+    renderer.Render(trajectory[k].X_WC, &rendered);
+    DatasetFrame frame;
+    frame.sensors.timestamp = trajectory[k].t;
+    frame.sensors.X_WC = reported[k];
+    frame.X_WC_true = X_WC_true[k];
+    depth.Apply(rendered, depth_rng, &frame.sensors.depth);
+    // The network sees the scene from where the camera truly was.
+    segmentation.Apply(rendered, camera, trajectory[k].X_WC, segmentation_rng, &frame.sensors.segmentation,
+                       &frame.sensors.confidence);
+    frame.sensors.rgb = std::move(rendered.rgb);
+    frame.semantic = std::move(rendered.semantic);
+    frame.instance = std::move(rendered.instance);
+    sink(k, std::move(frame));
+  }
+}
+
+Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
+                      const std::vector<TimedPose>& trajectory, Rng& rng) {
+  Dataset dataset;
+  dataset.sensors.camera = sensors.camera.Intrinsics();
   dataset.sensors.frames.reserve(trajectory.size());
+  dataset.X_WC_true.reserve(trajectory.size());
   dataset.semantic.reserve(trajectory.size());
   dataset.instance.reserve(trajectory.size());
-  for (size_t k = 0; k < trajectory.size(); ++k) {
-    RenderedFrame rendered = renderer.Render(trajectory[k].X_WC);
-    SensorFrame frame;
-    frame.timestamp = trajectory[k].t;
-    frame.X_WC = reported[k];
-    depth.Apply(rendered, depth_rng, &frame.depth);
-    // The network sees the scene from where the camera truly was.
-    segmentation.Apply(rendered, camera, trajectory[k].X_WC, segmentation_rng,
-                       &frame.segmentation, &frame.confidence);
-    frame.rgb = std::move(rendered.rgb);
-    dataset.sensors.frames.push_back(std::move(frame));
-    dataset.semantic.push_back(std::move(rendered.semantic));
-    dataset.instance.push_back(std::move(rendered.instance));
-  }
+  RenderFrames(scene, sensors, trajectory, rng, [&](size_t, DatasetFrame&& frame) {
+    dataset.sensors.frames.push_back(std::move(frame.sensors));
+    dataset.X_WC_true.push_back(frame.X_WC_true);
+    dataset.semantic.push_back(std::move(frame.semantic));
+    dataset.instance.push_back(std::move(frame.instance));
+  });
   return dataset;
 }
 

@@ -50,5 +50,9 @@ SensorParams IdealSensors(const SensorParams& sensors);
 // never changes another's numbers.
 Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
                       const std::vector<TimedPose>& trajectory, Rng& rng);
+// The same, frame by frame into `sink` instead of memory (a long scan
+// written to disk as it is rendered); the same frames for the same rng.
+void RenderFrames(const Scene& scene, const SensorParams& sensors, const std::vector<TimedPose>& trajectory,
+                  Rng& rng, const FrameSink& sink);
 
 }  // namespace pb::sim

@@ -49,6 +49,10 @@ struct Fixture {
   Dataset dataset;
   agronomy::SpurPruningParams rules;
   fs::path dir;
+  // What rendered it (with Rng(5)).
+  Scene scene;
+  SensorParams sensors;
+  std::vector<TimedPose> trajectory;
 };
 
 const Fixture& Shared() {
@@ -59,9 +63,9 @@ const Fixture& Shared() {
     scene.neighbours_in_row = 1;  // a neighbour's truth file too
     for (const Vec3& offset : NeighbourOffsets(scene, f->plant))
       f->neighbours.push_back(plants::Translated(plants::GrowGrapevine({}, f->rules, 12), offset));
-    const Scene assembled = AssembleScene(scene, f->plant, f->neighbours);
+    f->scene = AssembleScene(scene, f->plant, f->neighbours);
     // A realistic sensor: stereo depth noise, reported poses off the truth.
-    SensorParams sensors;
+    SensorParams& sensors = f->sensors;
     sensors.camera = CameraParams::FromPreset("realsense_d405");
     sensors.camera.width = 424;
     sensors.camera.height = 240;
@@ -72,8 +76,9 @@ const Fixture& Shared() {
     std::vector<Vec3> targets;
     for (const auto& r : f->plant.regions) targets.push_back(r.anchor);
     targets.resize(std::min<size_t>(targets.size(), 2));
+    f->trajectory = MakeTrajectory(tp, targets);
     Rng rng(5);
-    f->dataset = RenderDataset(assembled, sensors, MakeTrajectory(tp, targets), rng);
+    f->dataset = RenderDataset(f->scene, sensors, f->trajectory, rng);
     f->dir = fs::temp_directory_path() / "pb_dataset_io_test";
     fs::remove_all(f->dir);
     WriteDataset(f->dir, f->dataset, CameraInfo::From(sensors.camera), f->plant, f->neighbours);
@@ -292,14 +297,14 @@ SensorStream WithDepthInTumUnits(SensorStream stream) {
   return stream;
 }
 
-// DISABLED: fails today, and not because of the files. The pipeline's cuts
-// move with 0.1 mm depth rounding: on this scan 15 of the 16 cuts from disk
-// lie within 0.4 mm of a cut from memory, but one region's estimated graph
-// gains a cane (spur cut -> replacement cut) and one region is found only
-// from disk; the fused cloud has 2.9 % more voxels from disk. The test below
-// shows that the disk holds exactly what the pipeline reads, up to that
-// rounding. Enable this once the pipeline is stable under sub-mm depth change.
-TEST(WriteDataset, DISABLED_ThePipelineFindsTheSameCutsOnDiskAsInMemory) {
+// The skeleton's episode from disk and from memory: the same cuts within
+// the round trip's tolerance, although 1/5000 m depth units move the fused
+// cloud (2.9 % more voxels from disk on this scan; 15 cuts each, the worst
+// 0.05 mm apart). Disabled while an earlier renderer made one region's
+// graph gain a cane under that rounding; it has passed since thin canes are
+// supersampled. The test below shows that the disk holds exactly what the
+// pipeline reads, up to the rounding.
+TEST(WriteDataset, ThePipelineFindsTheSameCutsOnDiskAsInMemory) {
   const IdealScan s = RenderIdealScan();
   const fs::path dir = fs::temp_directory_path() / "pb_dataset_io_ideal";
   fs::remove_all(dir);
@@ -333,6 +338,37 @@ TEST(WriteDataset, TheDiskHoldsExactlyWhatThePipelineReadsUpToDepthUnits) {
   const auto noisy_memory = pipeline::RunPipeline(WithDepthInTumUnits(f.dataset.sensors), params, f.rules);
   ExpectSameCuts(noisy_disk, noisy_memory, 1e-9, "noisy sensors, disk vs memory in depth units");
   EXPECT_EQ(noisy_disk.cloud.size(), noisy_memory.cloud.size());
+}
+
+TEST(WriteDataset, StreamingFramesToDiskWritesTheSameBytes) {
+  // prunebench render writes each frame as it is rendered; the files are
+  // those of the in-memory dataset written at once.
+  const Fixture& f = Shared();
+  const fs::path dir = fs::temp_directory_path() / "pb_dataset_io_stream";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  DatasetWriter writer(dir, f.sensors.camera.Intrinsics(), CameraInfo::From(f.sensors.camera));
+  Rng rng(5);
+  size_t frames = 0;
+  RenderFrames(f.scene, f.sensors, f.trajectory, rng, [&](size_t k, DatasetFrame&& frame) {
+    EXPECT_EQ(k, frames++);
+    writer.Add(frame.sensors, frame.X_WC_true, frame.semantic, frame.instance);
+  });
+  writer.Finish(f.plant, f.neighbours);
+  ASSERT_EQ(frames, f.trajectory.size());
+  size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(f.dir)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path rel = fs::relative(entry.path(), f.dir);
+    ASSERT_TRUE(fs::exists(dir / rel)) << rel;
+    EXPECT_EQ(ReadTextFile(dir / rel), ReadTextFile(entry.path())) << rel;
+    ++files;
+  }
+  size_t streamed = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) streamed += entry.is_regular_file();
+  EXPECT_EQ(streamed, files);
+  EXPECT_GT(files, 6 * frames);
+  fs::remove_all(dir);
 }
 
 TEST(WriteDataset, RefusesAFolderInUseAndLeavesNoPartialOutput) {
