@@ -14,6 +14,7 @@ namespace pb::sim {
 namespace {
 
 constexpr int kPotSides = 24;
+constexpr double kWirePiece = 0.5;  // m, longest segment of a trellis wire
 
 bool IsTubular(SemanticClass c) {
   switch (c) {
@@ -186,10 +187,17 @@ void AddTrellis(const plants::Trellis& trellis, const std::vector<double>& rows,
                 Scene* scene) {
   for (double row : rows) {
     for (const plants::Wire& w : trellis.wires) {
+      // In pieces of at most kWirePiece: one segment along the whole row
+      // has a box that overlaps everything, and Embree's BVH over the
+      // tubes suffers (measured: 25 ms per frame with 0.5 m pieces, 33 ms
+      // with one segment once the posts left the tubes; 1 m pieces: 35 ms).
       Tube wire;
       const float r = float(0.5 * w.diameter);
-      wire.points = {Eigen::Vector4f(float(x_lo), float(w.y + row), float(w.z), r),
-                     Eigen::Vector4f(float(x_hi), float(w.y + row), float(w.z), r)};
+      const int pieces = std::max(1, int(std::ceil((x_hi - x_lo) / kWirePiece)));
+      for (int k = 0; k <= pieces; ++k) {
+        const double x = x_lo + (x_hi - x_lo) * k / pieces;
+        wire.points.emplace_back(float(x), float(w.y + row), float(w.z), r);
+      }
       wire.cls = ToId(SemanticClass::kWire);
       scene->tubes.push_back(std::move(wire));
     }

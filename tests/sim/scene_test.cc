@@ -107,8 +107,13 @@ TEST(AssembleScene, TrellisWiresRunAlongTheRowWithPostsBetweenVines) {
   for (size_t k = 0; k < wires.size(); ++k) {
     const Tube& w = *wires[k];
     EXPECT_EQ(w.instance, 0);
-    ASSERT_EQ(w.points.size(), 2u);
-    EXPECT_NEAR(w.points[1].x() - w.points[0].x(), params.row_length, 1e-4);
+    // Straight along x over the whole row, in pieces of at most half a metre.
+    ASSERT_GE(w.points.size(), 2u);
+    EXPECT_NEAR(w.points.back().x() - w.points.front().x(), params.row_length, 1e-4);
+    for (size_t i = 1; i < w.points.size(); ++i) {
+      EXPECT_GT(w.points[i].x(), w.points[i - 1].x());
+      EXPECT_LE(w.points[i].x() - w.points[i - 1].x(), 0.5 + 1e-5);
+    }
     for (const auto& p : w.points) {
       EXPECT_NEAR(p.y(), t.wires[k].y, 1e-6);
       EXPECT_NEAR(p.z(), t.wires[k].z, 1e-6);
@@ -226,7 +231,7 @@ TEST(AssembleScene, NeighboursStandAtTheRowSpacingWithoutInstanceIds) {
   // Three rows of wires, each over the neighbours and a vine spacing beyond.
   const auto wires = TubesOf(scene, SemanticClass::kWire);
   EXPECT_EQ(wires.size(), 3 * t.wires.size());
-  for (const Tube* w : wires) EXPECT_GE(w->points[1].x() - w->points[0].x(), 4 * t.vine_spacing - 0.3);
+  for (const Tube* w : wires) EXPECT_GE(w->points.back().x() - w->points.front().x(), 4 * t.vine_spacing - 0.3);
   EXPECT_GT(scene.spheres.size(), alone.spheres.size());
   // Rows only (the default): nobody beside the target.
   SceneParams rows_only;
