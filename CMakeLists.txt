@@ -20,14 +20,14 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-# Git revision baked into the binary for summary.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE PB_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT PB_GIT_REV)
-  set(PB_GIT_REV "unknown")
-endif()
+# Git revision baked into the binary for summary.json, refreshed on every
+# build (not only at configure time): generated/git_revision.h.
+set(PB_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(pb_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${PB_GENERATED_DIR}/git_revision.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${PB_GENERATED_DIR}/git_revision.h
+  COMMENT "Recording the git revision")
 
 enable_testing()
 

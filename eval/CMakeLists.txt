@@ -9,8 +9,9 @@ target_link_libraries(prunebench_eval
   PUBLIC prunebench::core prunebench::plants prunebench::sim prunebench::pipeline
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(prunebench_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(prunebench_eval PRIVATE
-  PB_GIT_REV="${PB_GIT_REV}" PB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(prunebench_eval PRIVATE PB_VERSION="${PROJECT_VERSION}")
+add_dependencies(prunebench_eval pb_git_revision)
+target_include_directories(prunebench_eval PRIVATE ${PB_GENERATED_DIR})
 
 add_executable(prunebench main.cc)
 target_link_libraries(prunebench PRIVATE prunebench::eval CLI11::CLI11)

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "git_revision.h"  // generated at build time: PB_GIT_REV
+
 namespace pb::eval {
 namespace {
 
