@@ -3,7 +3,8 @@
 //   and textured RGB (sim/renderer.h);
 // - mujoco: MuJoCo 2.2.2 through OSMesa (sim/mujoco_renderer.h), the
 //   independent cross-check: one sample per pixel, so canes under a pixel
-//   wide break up; flat albedo RGB; about 2.6 times slower.
+//   wide break up; flat albedo RGB; 1.7-2.6 times slower per frame
+//   (bench_mujoco).
 // Both write the same RenderedFrame, so every sensor model and the pipeline
 // run unchanged on either.
 #pragma once
