@@ -22,6 +22,13 @@ struct Image {
   const T& at(int u, int v) const { return data[size_t(v) * width + u]; }
   bool contains(int u, int v) const { return u >= 0 && v >= 0 && u < width && v < height; }
   bool empty() const { return data.empty(); }
+  // Resizes to w x h filled with `fill`, keeping the allocation when it is
+  // big enough (for buffers reused frame after frame).
+  void Assign(int w, int h, T fill) {
+    width = w;
+    height = h;
+    data.assign(size_t(w) * h, fill);
+  }
 };
 
 struct Rgb8 {

@@ -6,10 +6,12 @@
 // directional light and the hemisphere's mean as ambient light.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
 #include "core/geometry.h"
+#include "core/image.h"
 
 namespace pb::sim {
 
@@ -40,5 +42,11 @@ inline constexpr LinearRgb kSkyFromAbove{0.5f * (kSkyLight[0] - kBounceLight[0])
 
 // What a ray that hits nothing sees, without texture.
 inline constexpr LinearRgb kFlatSky{0.70f, 0.80f, 0.92f};
+
+// A channel to 8 bits, rounded and clamped. Integer clamping: it compiles
+// to conditional moves, where a float clamp before the conversion compiles
+// to jumps (this runs for every pixel).
+inline uint8_t ToByte(float x) { return uint8_t(std::min(std::max(int(x * 255.0f + 0.5f), 0), 255)); }
+inline Rgb8 ToRgb8(const LinearRgb& c) { return {ToByte(c[0]), ToByte(c[1]), ToByte(c[2])}; }
 
 }  // namespace pb::sim

@@ -316,13 +316,6 @@ mjModel* LoadModel(const std::string& xml) {
   return m;
 }
 
-template <class T>
-void Reset(Image<T>& image, int w, int h, T fill) {
-  image.width = w;
-  image.height = h;
-  image.data.assign(size_t(w) * h, fill);
-}
-
 }  // namespace
 
 void MujocoRendererParams::Validate() const {
@@ -565,15 +558,11 @@ void MujocoRenderer::Render(const Pose& X_WC, RenderedFrame* out) {
   }
 
   RenderedFrame& frame = *out;
-  Reset(frame.depth, w, h, 0.0f);
-  Reset(frame.semantic, w, h, ToId(SemanticClass::kBackground));
-  Reset(frame.instance, w, h, uint16_t(0));
-  Reset(frame.rgb, w, h, Rgb8{});
+  frame.Reset(w, h);
   // Window depth d in [0, 1] back to optical z: z = n / (1 - d (1 - n/f)).
   const double depth_scale = 1.0 - n / f;
   const double min_depth = im.camera.min_depth, max_depth = im.camera.max_depth;
-  auto to_byte = [](float x) { return uint8_t(std::clamp(int(x * 255.0f + 0.5f), 0, 255)); };
-  const Rgb8 sky{to_byte(kFlatSky[0]), to_byte(kFlatSky[1]), to_byte(kFlatSky[2])};
+  const Rgb8 sky = ToRgb8(kFlatSky);
   for (int row = 0; row < h; ++row) {
     const int v = h - 1 - row;  // OpenGL rows run bottom-up
     for (int u = 0; u < w; ++u) {

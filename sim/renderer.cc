@@ -74,9 +74,6 @@ Colour operator*(const Colour& a, const Colour& b) { return {a.r * b.r, a.g * b.
 Colour operator*(const Colour& a, float s) { return {a.r * s, a.g * s, a.b * s}; }
 Colour operator*(float s, const Colour& a) { return a * s; }
 
-// Integer clamping: compiles to conditional moves, where a float clamp
-// before the conversion compiles to jumps.
-inline uint8_t ToByte(float x) { return uint8_t(std::min(std::max(int(x * 255.0f + 0.5f), 0), 255)); }
 // Channel by channel: returning a 3-byte Rgb8 by value costs a
 // store-forwarding stall per pixel.
 inline void Store(const Colour& c, Rgb8& out) {
@@ -284,7 +281,7 @@ std::array<Look, kNumClasses + 1> MakeLooks() {
   return l;
 }
 
-Colour FlatAlbedo(const Look& look) { return {look.albedo[0], look.albedo[1], look.albedo[2]}; }
+Colour FlatAlbedo(const Look& look) { return FromLinear(look.albedo); }
 
 // Each class its own pattern, so touching organs do not share one.
 constexpr uint32_t ClassSeed(uint8_t cls) { return 0x5BD1E995u * (uint32_t(cls) + 1u); }
@@ -733,14 +730,6 @@ class BackgroundGrid {
   int nu_ = 0;
   std::vector<float> r_, g_, b_, ez_;  // node colours and elevation sines
 };
-
-// Resizes `image`, keeping its allocation when it is big enough.
-template <class T>
-void Reset(Image<T>& image, int w, int h, T fill) {
-  image.width = w;
-  image.height = h;
-  image.data.assign(size_t(w) * h, fill);
-}
 
 // Writes the colours of the lanes whose pixel index is >= 0.
 void StoreLanes(const LaneColours& c, const std::array<int, kPacket>& pixel, RgbImage& image) {
@@ -1200,6 +1189,13 @@ struct EmbreeRenderer::Impl {
   }
 };
 
+void RenderedFrame::Reset(int w, int h) {
+  depth.Assign(w, h, 0.0f);
+  semantic.Assign(w, h, ToId(SemanticClass::kBackground));
+  instance.Assign(w, h, uint16_t(0));
+  rgb.Assign(w, h, Rgb8{});
+}
+
 EmbreeRenderer::EmbreeRenderer(const Scene& scene, const EmbreeRendererParams& params)
     : impl_(std::make_unique<Impl>()) {
   params.Validate();
@@ -1233,10 +1229,7 @@ void EmbreeRenderer::Render(const Pose& X_WC, const CameraIntrinsics& camera,
   PB_CHECK(w > 0 && h > 0 && camera.fx > 0 && camera.fy > 0, "invalid camera intrinsics");
   PB_CHECK(out != nullptr, "no frame to render into");
   RenderedFrame& frame = *out;
-  Reset(frame.depth, w, h, 0.0f);
-  Reset(frame.semantic, w, h, ToId(SemanticClass::kBackground));
-  Reset(frame.instance, w, h, uint16_t(0));
-  Reset(frame.rgb, w, h, Rgb8{});
+  frame.Reset(w, h);
 
   View view;
   view.w = w;

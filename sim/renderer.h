@@ -65,6 +65,9 @@ struct RenderedFrame {
   LabelImage semantic;     // true class ids, background where the ray hits nothing
   InstanceImage instance;  // true organ id + 1, 0 for non-plant objects and misses
   RgbImage rgb;            // textured albedo under sun and sky; sky, far rows and ground for misses
+
+  // w x h of nothing seen: no depth, background, no instance, black.
+  void Reset(int w, int h);
 };
 
 // How the Embree renderer samples and shades (see the top of this file).
