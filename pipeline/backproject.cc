@@ -55,16 +55,12 @@ void ForEachSameLabel(const DepthImage& depth, const LabelImage& labels, int u, 
 
 }  // namespace
 
-DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params,
-                       DepthFilterStats* stats) {
+DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params) {
   CheckSizes(frame);
   const DepthImage& depth = frame.depth;
   const LabelImage& labels = frame.segmentation;
   const bool* plant = Plant().plant;
   const int w = depth.width, h = depth.height, R = params.filter_radius_px;
-  DepthFilterStats local;
-  DepthFilterStats& st = stats ? *stats : local;
-  st = {};
 
   // Pass 1: each plant pixel's median over the valid pixels of its label in
   // its window (NaN where the support is too small), and the residuals.
@@ -85,16 +81,16 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
       median[size_t(v) * w + u] = *mid;
       abs_residuals.push_back(std::abs(z - *mid));
     }
+  double noise_m = 0.0;  // the frame's depth noise, a robust standard deviation
   if (!abs_residuals.empty()) {
     const auto mid = abs_residuals.begin() + abs_residuals.size() / 2;
     std::nth_element(abs_residuals.begin(), mid, abs_residuals.end());
-    st.noise_m = 1.4826 * double(*mid);
+    noise_m = 1.4826 * double(*mid);
   }
-  if (st.noise_m < params.filter_min_noise) return depth;
-  st.filtered = true;
+  if (noise_m < params.filter_min_noise) return depth;
 
   // Pass 2: drop the outliers, put the rest on their window's inlier plane.
-  const float gate = float(params.filter_gate_sigmas * st.noise_m);
+  const float gate = float(params.filter_gate_sigmas * noise_m);
   DepthImage out = depth;
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -104,7 +100,6 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
       const float m = median[size_t(v) * w + u];
       if (std::isnan(m) || std::abs(z - m) > gate) {
         out.at(u, v) = 0.0f;
-        ++st.dropped;
         continue;
       }
       // Least squares z = a + b du + c dv over the inliers, in pixel

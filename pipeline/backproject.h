@@ -51,13 +51,6 @@ struct BackprojectParams {
   }
 };
 
-// What FilterDepth did to one frame.
-struct DepthFilterStats {
-  double noise_m = 0.0;  // estimated per-pixel depth noise (robust std)
-  bool filtered = false; // false: noise below filter_min_noise, depth unchanged
-  int dropped = 0;       // plant pixels whose depth was removed
-};
-
 // Label-aware depth filter of one frame's plant pixels (non-plant pixels
 // are not back-projected and are left alone). Each plant pixel is compared
 // with the median depth of the pixels of its label in its window; the
@@ -69,8 +62,7 @@ struct DepthFilterStats {
 // surface), and each other pixel gets the depth at its centre of a plane
 // fitted to its window's inliers: a plane rather than the median, so that
 // sloping leaves and the sides of stems keep their slope.
-DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params,
-                       DepthFilterStats* stats = nullptr);
+DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params);
 
 // Points of plant classes only, in the world frame of the frame's reported
 // pose. With `filter` the depth is first passed through FilterDepth.

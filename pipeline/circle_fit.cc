@@ -5,15 +5,10 @@
 
 #include <Eigen/Dense>
 
+#include "core/stats.h"
+
 namespace pb::pipeline {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
-}
 
 // Angle covered by the points about c: 2 pi minus the largest angular gap.
 double ArcSpan(const std::vector<Vec2>& pts, const Vec2& c) {

@@ -1,7 +1,11 @@
 #include "pipeline/neighbors.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <numeric>
+#include <queue>
 
 namespace pb::pipeline {
 
@@ -49,6 +53,37 @@ PointGrid::PointGrid(const std::vector<Vec3f>& points, double cell)
           if (it != index_.end()) near_.push_back(it->second);
         }
     near_begin_.push_back(uint32_t(near_.size()));
+  }
+}
+
+void Geodesic(const PointGrid& grid, const std::vector<std::vector<uint32_t>>& sources,
+              std::vector<double>* dist, std::vector<int>* owner) {
+  dist->assign(grid.num_points(), std::numeric_limits<double>::infinity());
+  owner->assign(grid.num_points(), -1);
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (size_t g = 0; g < sources.size(); ++g)
+    for (uint32_t i : sources[g]) {
+      (*dist)[i] = 0.0;
+      (*owner)[i] = int(g);
+      queue.emplace(0.0, i);
+    }
+  const double radius = grid.cell_size();
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > (*dist)[i]) continue;
+    grid.ForEachNeighborOf(
+        i, radius,
+        [&](uint32_t j, float d2) {
+          const double nd = d + std::sqrt(double(d2));
+          if (nd < (*dist)[j]) {
+            (*dist)[j] = nd;
+            (*owner)[j] = (*owner)[i];
+            queue.emplace(nd, j);
+          }
+        },
+        [](uint32_t) { return false; });
   }
 }
 

@@ -55,6 +55,7 @@ class PointGrid {
     return cell_of_point_[i] == kNoCell ? uint32_t(num_cells()) : cell_of_point_[i];
   }
   double cell_size() const { return cell_; }
+  size_t num_points() const { return points_->size(); }
 
   // Calls f(index, squared distance) for every point within `radius`
   // (radius <= cell size) of q.
@@ -140,5 +141,12 @@ class PointGrid {
   std::vector<uint32_t> near_begin_;
   std::vector<uint32_t> near_;
 };
+
+// Multi-source geodesic distances over the grid's points, along edges
+// between points within its cell size (a Dijkstra): each point's distance
+// from the nearest source set and that set's index in `sources` (infinity
+// and -1 when unreached). Sources are at distance 0 and own themselves.
+void Geodesic(const PointGrid& grid, const std::vector<std::vector<uint32_t>>& sources,
+              std::vector<double>* dist, std::vector<int>* owner);
 
 }  // namespace pb::pipeline

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 
+#include "core/stats.h"
 #include "pipeline/neighbors.h"
 #include "pipeline/skeleton.h"
 
@@ -40,13 +41,6 @@ bool MayAttach(SemanticClass child, SemanticClass parent) {
 
 bool IsWood(SemanticClass c) {
   return std::find(std::begin(kWoodOrder), std::end(kWoodOrder), c) != std::end(kWoodOrder);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
 }
 
 // Every woody point of every instance, with the organ it ended up in (-1
@@ -224,8 +218,7 @@ void FitDraft(Draft* d, const std::vector<Draft>& drafts, const GraphParams& par
     const auto& pts = fit.axis.points();
     if ((pts.back() - collar).norm() + 1e-4 < (pts.front() - collar).norm()) {
       const double length = fit.axis.length();
-      fit.axis = Polyline(std::vector<Vec3>(pts.rbegin(), pts.rend()));
-      std::reverse(fit.radius.begin(), fit.radius.end());
+      ReverseAxis(&fit.axis, &fit.radius);
       for (AxisCoords& c : fit.coords) c.s = length - c.s;
     }
   }

@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "core/stats.h"
 #include "pipeline/neighbors.h"
 #include "pipeline/skeleton.h"
 
@@ -28,13 +29,6 @@ constexpr double kEndChord = 0.01;
 // not a second petiole.
 constexpr double kPetioleSidePath = 0.01;
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
-}
-
 // A tube fitted on a set of points, base (where known) first.
 struct Piece {
   std::vector<Vec3f> points;      // all points of the piece
@@ -46,11 +40,7 @@ struct Piece {
   bool unjoinable = false;     // a join onto it failed: no further tries
 };
 
-void Reverse(Piece* p) {
-  const auto& pts = p->axis.points();
-  p->axis = Polyline(std::vector<Vec3>(pts.rbegin(), pts.rend()));
-  std::reverse(p->radius.begin(), p->radius.end());
-}
+void Reverse(Piece* p) { ReverseAxis(&p->axis, &p->radius); }
 
 // Fits the main path of `points` (traced from `sources`, or from the lowest
 // point when there are none): TraceBranches orders the points along the
@@ -208,40 +198,6 @@ double AttachPetiole(const GraphOrgan& stem, Polyline* axis, std::vector<double>
   return attach_s;
 }
 
-// Multi-source geodesic distances over `points` (edges between points
-// within the grid's cell): each point's distance from the nearest source
-// set and that set's index (-1 unreached).
-void Geodesic(const PointGrid& grid, const std::vector<std::vector<uint32_t>>& sources, size_t n,
-              std::vector<double>* dist, std::vector<int>* owner) {
-  dist->assign(n, kInf);
-  owner->assign(n, -1);
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (size_t g = 0; g < sources.size(); ++g)
-    for (uint32_t i : sources[g]) {
-      (*dist)[i] = 0.0;
-      (*owner)[i] = int(g);
-      queue.emplace(0.0, i);
-    }
-  const double radius = grid.cell_size();
-  while (!queue.empty()) {
-    const auto [d, i] = queue.top();
-    queue.pop();
-    if (d > (*dist)[i]) continue;
-    grid.ForEachNeighborOf(
-        i, radius,
-        [&](uint32_t j, float d2) {
-          const double nd = d + std::sqrt(double(d2));
-          if (nd < (*dist)[j]) {
-            (*dist)[j] = nd;
-            (*owner)[j] = (*owner)[i];
-            queue.emplace(nd, j);
-          }
-        },
-        [](uint32_t) { return false; });
-  }
-}
-
 // Least-squares sphere (algebraic, about the centroid for conditioning).
 // Only the camera-facing side of a fruit is seen, so its centroid sits
 // towards the cameras; the sphere's centre does not. Falls back to the
@@ -288,13 +244,14 @@ bool IsClusteredOrgan(uint8_t cls) {
 // branch whose junction is hidden) on the nearest lower stem within
 // stem_gap.
 std::vector<GraphOrgan> BuildStems(std::vector<const Instance*> stems, const PepperParams& params) {
-  const auto lowest = [](const Instance* i) {
+  std::map<const Instance*, float> lowest;  // each instance's lowest point, found once
+  for (const Instance* i : stems) {
     float z = std::numeric_limits<float>::infinity();
     for (const Vec3f& p : i->points) z = std::min(z, p.z());
-    return z;
-  };
+    lowest[i] = z;
+  }
   std::stable_sort(stems.begin(), stems.end(),
-                   [&](const Instance* a, const Instance* b) { return lowest(a) < lowest(b); });
+                   [&](const Instance* a, const Instance* b) { return lowest.at(a) < lowest.at(b); });
   std::vector<GraphOrgan> organs;
   TubeFitOptions options;
   options.slice_length = params.stem_slice_length;
@@ -400,7 +357,7 @@ std::vector<Piece> PetiolePieces(const std::vector<Vec3f>& points,
     if (rs.size() < 2) continue;
     double best = 0.0;
     for (size_t r : rs) {
-      Geodesic(grid, {roots[r]}, points.size(), &dist, &owner);
+      Geodesic(grid, {roots[r]}, &dist, &owner);
       for (double d : dist)
         if (d < kInf) reach[r] = std::max(reach[r], d);
       best = std::max(best, reach[r]);
@@ -412,7 +369,7 @@ std::vector<Piece> PetiolePieces(const std::vector<Vec3f>& points,
     if (keep_root[r]) sources.push_back(roots[r]);
 
   // Each point goes to the root that reaches it first along the surface.
-  Geodesic(grid, sources, points.size(), &dist, &owner);
+  Geodesic(grid, sources, &dist, &owner);
   std::vector<std::vector<uint32_t>> members(sources.size());
   std::map<int, std::vector<uint32_t>> orphans;  // rootless components
   for (uint32_t i = 0; i < points.size(); ++i) {
@@ -467,7 +424,7 @@ PepperGraph BuildPepperGraph(const SemanticCloud& cloud, const ClusterParams& cl
   PepperGraph out;
   std::vector<GraphOrgan>& organs = out.graph.organs;
   organs = BuildStems(stem_instances, params);
-  const std::vector<GraphOrgan> stems = organs;
+  const std::vector<GraphOrgan>& stems = organs;  // only stems until the petioles are added
 
   // Petioles: rooted pieces, then rootless pieces continuing them joined
   // on (best fitting pair first, again after each join, as a joined
@@ -519,11 +476,11 @@ PepperGraph BuildPepperGraph(const SemanticCloud& cloud, const ClusterParams& cl
     p.rooted = true;
   }
 
-  // Rooted petioles onto the stem at their base.
-  std::vector<size_t> placed;
-  for (size_t k = 0; k < pieces.size(); ++k) {
+  // Rooted petioles onto the stem at their base, with their piece.
+  std::vector<std::pair<GraphOrgan, size_t>> petioles;
+  for (size_t k = 0; k < pieces.size() && !stems.empty(); ++k) {
     Piece& p = pieces[k];
-    if (!p.rooted || p.merged || p.axis.empty() || stems.empty()) continue;
+    if (!p.rooted || p.merged || p.axis.empty()) continue;
     double gap;
     GraphOrgan organ;
     organ.cls = SemanticClass::kPetiole;
@@ -533,28 +490,19 @@ PepperGraph BuildPepperGraph(const SemanticCloud& cloud, const ClusterParams& cl
     organ.radius = p.radius;
     organ.attach_s = AttachPetiole(stems[size_t(organ.parent)], &organ.axis, &organ.radius);
     organ.diameter = 2.0 * Median(p.radius);
-    organs.push_back(std::move(organ));
-    placed.push_back(k);
+    petioles.emplace_back(std::move(organ), k);
   }
   // Petioles by attachment height (then position, for a strict order).
-  {
-    std::vector<size_t> order(placed.size());
-    std::iota(order.begin(), order.end(), 0);
-    const size_t first = stems.size();
-    const auto key = [&](size_t k) {
-      const Vec3& a = organs[first + k].axis.points().front();
-      return std::make_tuple(a.z(), a.x(), a.y());
-    };
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return key(a) < key(b); });
-    std::vector<GraphOrgan> sorted;
-    std::vector<size_t> sorted_placed;
-    for (size_t k : order) {
-      sorted.push_back(organs[first + k]);
-      sorted_placed.push_back(placed[k]);
-    }
-    organs.resize(first);
-    organs.insert(organs.end(), sorted.begin(), sorted.end());
-    placed = std::move(sorted_placed);
+  const auto key = [](const std::pair<GraphOrgan, size_t>& petiole) {
+    const Vec3& a = petiole.first.axis.points().front();
+    return std::make_tuple(a.z(), a.x(), a.y());
+  };
+  std::stable_sort(petioles.begin(), petioles.end(),
+                   [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  std::vector<size_t> placed;  // the pieces of the graph's petioles, in its order
+  for (auto& [organ, k] : petioles) {
+    organs.push_back(std::move(organ));
+    placed.push_back(k);
   }
 
   // Fruits: position and diameter from a sphere fit.

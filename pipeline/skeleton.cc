@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/error.h"
+#include "core/stats.h"
 #include "pipeline/circle_fit.h"
 #include "pipeline/neighbors.h"
 
@@ -20,13 +21,6 @@ namespace pb::pipeline {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  return v[mid];
-}
 
 // Drops consecutive (near-)duplicate vertices so every segment has a direction.
 std::vector<Vec3> Distinct(const std::vector<Vec3>& in) {
@@ -694,52 +688,31 @@ std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
   // cane only through where they touch).
   {
     const int k1 = std::max(1, int(std::round(root_zone / slice)));
-    std::vector<uint32_t> idx;
-    std::vector<int> label;  // path of a labelled point, -1 for root-zone points
     std::vector<size_t> rooted;
     for (size_t p = 0; p < out.size(); ++p)
       if (out[p].from_root) rooted.push_back(p);
     if (rooted.size() > 1) {
-      for (size_t p : rooted)
-        for (size_t i = 0; i < out[p].points.size(); ++i) {
-          idx.push_back(out[p].points[i]);
-          label.push_back(out[p].hints[i] < k1 ? -1 : int(p));
+      // The rooted paths' points, concatenated; each path's points beyond
+      // the root zone are the sources of its own distance front.
+      std::vector<Vec3f> pts;
+      std::vector<std::vector<uint32_t>> sources(rooted.size());
+      for (size_t g = 0; g < rooted.size(); ++g) {
+        const WoodBranch& b = out[rooted[g]];
+        for (size_t i = 0; i < b.points.size(); ++i) {
+          if (b.hints[i] >= k1) sources[g].push_back(uint32_t(pts.size()));
+          pts.push_back(points[b.points[i]]);
         }
-      std::vector<Vec3f> pts(idx.size());
-      for (size_t i = 0; i < idx.size(); ++i) pts[i] = points[idx[i]];
-      const double radius = 0.75 * slice;
-      const PointGrid grid(pts, radius);
-      std::vector<double> dist(pts.size(), kInf);
-      std::vector<int> owner(label);
-      using Item = std::pair<double, uint32_t>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-      for (uint32_t i = 0; i < pts.size(); ++i)
-        if (label[i] >= 0) {
-          dist[i] = 0.0;
-          queue.emplace(0.0, i);
-        }
-      while (!queue.empty()) {
-        const auto [d, i] = queue.top();
-        queue.pop();
-        if (d > dist[i]) continue;
-        grid.ForEachNeighborOf(
-            i, radius,
-            [&](uint32_t j, float d2) {
-              const double nd = d + std::sqrt(double(d2));
-              if (label[j] < 0 && nd < dist[j]) {
-                dist[j] = nd;
-                owner[j] = owner[i];
-                queue.emplace(nd, j);
-              }
-            },
-            [](uint32_t) { return false; });
       }
+      const PointGrid grid(pts, 0.75 * slice);
+      std::vector<double> dist;
+      std::vector<int> owner;
+      Geodesic(grid, sources, &dist, &owner);
       std::vector<std::vector<uint32_t>> new_points(out.size());
       std::vector<std::vector<int>> new_hints(out.size());
       size_t k = 0;
       for (size_t p : rooted)
         for (size_t i = 0; i < out[p].points.size(); ++i, ++k) {
-          const int to = owner[k] >= 0 ? owner[k] : int(p);
+          const int to = owner[k] >= 0 ? int(rooted[size_t(owner[k])]) : int(p);
           new_points[to].push_back(out[p].points[i]);
           new_hints[to].push_back(to == int(p) ? out[p].hints[i] : 0);
         }
@@ -985,6 +958,12 @@ TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
   for (size_t i = 0; i < points.size(); ++i)
     fit.coords[i] = frames.Local(points[i].cast<double>(), hint[i]);
   return fit;
+}
+
+void ReverseAxis(Polyline* axis, std::vector<double>* radius) {
+  const auto& pts = axis->points();
+  *axis = Polyline(std::vector<Vec3>(pts.rbegin(), pts.rend()));
+  std::reverse(radius->begin(), radius->end());
 }
 
 double StartAxisAt(const Vec3& base, Polyline* axis, std::vector<double>* radius) {

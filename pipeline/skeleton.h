@@ -109,6 +109,8 @@ TubeFit FitTube(const std::vector<Vec3f>& points, const Polyline& rough_axis,
 // the base is prepended with the first radius. Returns how far that moved
 // the start of the arc length (the part prepended minus the part dropped).
 double StartAxisAt(const Vec3& base, Polyline* axis, std::vector<double>* radius);
+// Runs `axis` (with its per-vertex `radius`) the other way.
+void ReverseAxis(Polyline* axis, std::vector<double>* radius);
 
 struct ThicknessEstimate {
   double diameter = 0.0;        // m; 0 when nothing could be measured
