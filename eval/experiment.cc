@@ -52,11 +52,8 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index,
 
   t0 = Clock::now();
   const sim::Scene scene = sim::AssembleScene(config.scene, plant, grown.neighbours);
-  const std::vector<Vec3> targets = config.trajectory.type == "file"
-                                        ? std::vector<Vec3>{}
-                                        : sim::TrajectoryTargets(config.trajectory, plant);
-  const auto trajectory = sim::MakeTrajectory(config.trajectory, targets,
-                                              Rng::Stream(config.seed, uint64_t(index), "trajectory"));
+  Rng trajectory_rng = Rng::Stream(config.seed, uint64_t(index), "trajectory");
+  const auto trajectory = sim::MakeTrajectory(config.trajectory, plant, trajectory_rng);
   Rng sensor_rng = Rng::Stream(config.seed, uint64_t(index), "sensors");
   const sim::Dataset dataset = sim::RenderDataset(scene, config.sensors, trajectory, sensor_rng);
   ep.timing_s["render"] = Seconds(t0);

@@ -77,9 +77,7 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
       GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed,
                       /*episode=*/0);
   const sim::Scene scene = sim::AssembleScene(config.scene, plants.target, plants.neighbours);
-  const std::vector<Vec3> targets = config.trajectory.type == "file"
-                                        ? std::vector<Vec3>{}
-                                        : sim::TrajectoryTargets(config.trajectory, plants.target);
+  const std::vector<Vec3> targets = sim::TrajectoryTargets(config.trajectory, plants.target);
   const std::vector<sim::TimedPose> poses = sim::MakeTrajectory(
       config.trajectory, targets, Rng::Stream(config.seed, 0, "trajectory"));
   if (poses.empty())

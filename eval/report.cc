@@ -130,8 +130,7 @@ std::string HeadlineTable(const Metrics& m) {
   std::snprintf(line, sizeof(line), "  %-24s %10s\n", "metric", "value");
   os << line;
   for (const char* key : kHeadline) {
-    const bool mm = std::string(key).find("_mm") != std::string::npos;
-    std::snprintf(line, sizeof(line), "  %-24s %10s\n", key, Cell(Get(m, key), mm ? 2 : 3).c_str());
+    std::snprintf(line, sizeof(line), "  %-24s %10s\n", key, Cell(Get(m, key), DigitsOf(key)).c_str());
     os << line;
   }
   std::snprintf(line, sizeof(line), "  %-24s %10d\n", "truth_cuts", int(Get(m, "truth_cuts")));

@@ -107,23 +107,17 @@ void DatasetWriter::Finish(const plants::PlantModel& target, const Neighbours& n
                     DumpJson(plants::PlantToJson(neighbours[k])));
 }
 
-void WriteDatasetFiles(const std::filesystem::path& dir, const Dataset& dataset,
-                       const CameraInfo& info, const plants::PlantModel& target,
-                       const Neighbours& neighbours) {
+void WriteDataset(const std::filesystem::path& dir, const Dataset& dataset, const CameraInfo& info,
+                  const plants::PlantModel& target, const Neighbours& neighbours) {
   const auto& frames = dataset.sensors.frames;
   PB_CHECK(dataset.X_WC_true.size() == frames.size() && dataset.semantic.size() == frames.size() &&
                dataset.instance.size() == frames.size(),
            "a dataset needs true poses and labels for every frame");
-  DatasetWriter writer(dir, dataset.sensors.camera, info);
+  StagedDir staged(dir);
+  DatasetWriter writer(staged.path(), dataset.sensors.camera, info);
   for (size_t k = 0; k < frames.size(); ++k)
     writer.Add(frames[k], dataset.X_WC_true[k], dataset.semantic[k], dataset.instance[k]);
   writer.Finish(target, neighbours);
-}
-
-void WriteDataset(const std::filesystem::path& dir, const Dataset& dataset, const CameraInfo& info,
-                  const plants::PlantModel& target, const Neighbours& neighbours) {
-  StagedDir staged(dir);
-  WriteDatasetFiles(staged.path(), dataset, info, target, neighbours);
   staged.Publish();
 }
 

@@ -62,12 +62,6 @@ class DatasetWriter {
   std::vector<StampedPose> truth_poses_, reported_poses_;
 };
 
-// Writes the dataset's files into `dir`, which must exist and be empty (for
-// callers that add files of their own before publishing the folder).
-void WriteDatasetFiles(const std::filesystem::path& dir, const Dataset& dataset,
-                       const CameraInfo& info, const plants::PlantModel& target,
-                       const Neighbours& neighbours);
-
 // Writes into DIR.partial and renames it to DIR when complete, so a reader
 // never sees half a dataset. InputError if DIR exists and is not empty.
 void WriteDataset(const std::filesystem::path& dir, const Dataset& dataset, const CameraInfo& info,

@@ -240,6 +240,7 @@ void TrajectoryParams::Validate() const {
 }
 
 std::vector<Vec3> TrajectoryTargets(const TrajectoryParams& params, const plants::PlantModel& plant) {
+  if (params.type == "file") return {};
   auto missing = [&](const char* what, size_t count) {
     std::ostringstream os;
     os << "trajectory.target_id = " << params.target_id << ": the plant has " << count << " " << what;
@@ -326,9 +327,7 @@ std::vector<TimedPose> MakeTrajectory(const TrajectoryParams& params,
 
 std::vector<TimedPose> MakeTrajectory(const TrajectoryParams& params,
                                       const plants::PlantModel& plant, Rng& rng) {
-  return MakeTrajectory(params, params.type == "file" ? std::vector<Vec3>{}
-                                                      : TrajectoryTargets(params, plant),
-                        rng);
+  return MakeTrajectory(params, TrajectoryTargets(params, plant), rng);
 }
 
 }  // namespace pb::sim

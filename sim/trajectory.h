@@ -114,7 +114,8 @@ struct TimedPose {
 };
 
 // The target points of `params.target` on `plant` (InputError naming
-// trajectory.target_id when the region or organ does not exist).
+// trajectory.target_id when the region or organ does not exist); none for
+// a `file` trajectory, whose poses are given.
 std::vector<Vec3> TrajectoryTargets(const TrajectoryParams& params, const plants::PlantModel& plant);
 
 // Poses for all targets, from the robot side (+y) of the row. Hand shake

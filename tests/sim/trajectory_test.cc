@@ -530,6 +530,8 @@ TEST(TrajectoryTargets, ResolvesRegionsOrgansThePlantAndPoints) {
     EXPECT_NE(std::string(e.what()).find("trajectory.target_id = 5"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("2 pruning regions"), std::string::npos) << e.what();
   }
+  p.type = "file";  // the poses are given: no targets, whatever target names
+  EXPECT_TRUE(TrajectoryTargets(p, plant).empty());
 }
 
 TEST(TrajectoryParams, ConfigListsEveryTypeAndRejectsUnknownOnes) {
