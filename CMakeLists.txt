@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled on purpose: Debian 12's VTK config (pulled in by PCL) needs
-# MPI::MPI_C, which it only finds when the C language is enabled.
+# C is enabled on purpose: Debian 12's VTK config (pulled in by PCL, for the
+# target that links it) needs MPI::MPI_C, which it only finds when the C
+# language is enabled.
 project(prunebench VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -11,14 +12,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# What core links publicly, and so every layer; each other package is found
+# in the folder of the target that links it.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(embree 3 REQUIRED)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 
 # Git revision baked into the binary for summary.json, refreshed on every
 # build (not only at configure time): generated/git_revision.h.

@@ -1,3 +1,4 @@
+find_package(embree 3 REQUIRED)
 add_library(prunebench_sim
   appearance.cc camera.cc dataset.cc renderer.cc scene.cc trajectory.cc)
 add_library(prunebench::sim ALIAS prunebench_sim)

@@ -1,3 +1,4 @@
+find_package(GTest REQUIRED)
 add_subdirectory(core)
 add_subdirectory(plants)
 add_subdirectory(sim)

@@ -1,5 +1,6 @@
 # Google Benchmark binaries; run with --benchmark_format=json for the nightly
 # comparison. One binary per layer keeps heavy headers apart.
+find_package(benchmark REQUIRED)
 add_executable(bench_grow grow_bench.cc)
 target_link_libraries(bench_grow PRIVATE prunebench::plants benchmark::benchmark_main)
 add_executable(bench_render render_bench.cc)
