@@ -54,6 +54,11 @@ std::string ClosestKey(std::string_view key, const std::vector<std::string>& can
     const std::string_view last = dot == std::string::npos ? std::string_view(c) : std::string_view(c).substr(dot + 1);
     if (std::min(key.size(), last.size()) >= 3 && (key.starts_with(last) || last.starts_with(key)))
       d = std::min<size_t>(d, 1);
+    // The same field under another block: a key that moved
+    // ("rules.spur_nodes" -> "rules.spur.spur_nodes").
+    const auto key_dot = key.rfind('.');
+    if (key_dot != std::string_view::npos && last.size() >= 3 && key.substr(key_dot + 1) == last)
+      d = std::min<size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = c;
@@ -111,13 +116,17 @@ void YamlReader::Fail(const YAML::Node& node, const std::string& path,
   throw InputError(Origin(node, path) + message);
 }
 
-void YamlReader::RejectUnknownKeys() const {
+void YamlReader::RejectUnknownKeys(const std::vector<std::string>& nested) const {
   if (!node_ || !node_.IsMap()) return;
+  // This level's fields first, so that a typo finds its sibling before a
+  // field of the same name deeper down.
+  std::vector<std::string> candidates = names_;
+  candidates.insert(candidates.end(), nested.begin(), nested.end());
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(names_.begin(), names_.end(), key) != names_.end()) continue;
     const std::string path = Path(key.c_str());
-    const std::string near = ClosestKey(key, names_);
+    const std::string near = ClosestKey(key, candidates);
     std::string msg = "unknown key '" + path + "'";
     if (!near.empty()) msg += " (did you mean '" + Path(near.c_str()) + "'?)";
     Fail(kv.first, path, msg);

@@ -43,6 +43,7 @@ struct Range {
 struct Choices {
   std::vector<std::string> values;
   Choices(std::initializer_list<const char*> v) : values(v.begin(), v.end()) {}
+  explicit Choices(std::vector<std::string> v) : values(std::move(v)) {}
 };
 
 template <class T, class A>
@@ -148,7 +149,14 @@ class YamlReader {
       }
     }
     value.Visit(sub);
-    sub.RejectUnknownKeys();
+    // Every key below this struct, relative to it: an unknown key may be a
+    // field that lives in a nested block ("spur_nodes" -> "spur.spur_nodes").
+    KeyLister below;
+    T probe = value;
+    probe.Visit(below);
+    std::vector<std::string> nested = below.groups();
+    nested.insert(nested.end(), below.keys().begin(), below.keys().end());
+    sub.RejectUnknownKeys(nested);
     if constexpr (Validatable<T>) {
       try {
         value.Validate();
@@ -159,7 +167,8 @@ class YamlReader {
     }
   }
 
-  void RejectUnknownKeys() const;
+  // `nested`: the dotted paths of every field and block below this struct.
+  void RejectUnknownKeys(const std::vector<std::string>& nested) const;
 
  private:
   std::string Path(const char* name) const { return prefix_.empty() ? name : prefix_ + "." + name; }
