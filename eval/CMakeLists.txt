@@ -1,7 +1,8 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(prunebench_eval
-  compare.cc experiment.cc figures.cc matching.cc metrics.cc reference.cc report.cc)
+  compare.cc episode.cc experiment.cc figures.cc matching.cc metric_table.cc metrics.cc reference.cc
+  report.cc)
 add_library(prunebench::eval ALIAS prunebench_eval)
 # The render and pipeline commands and the trajectory preview (issue 5).
 target_sources(prunebench_eval PRIVATE render_command.cc pipeline_command.cc trajectory_preview.cc)
@@ -13,6 +14,7 @@ target_compile_definitions(prunebench_eval PRIVATE PB_VERSION="${PROJECT_VERSION
 add_dependencies(prunebench_eval pb_git_revision)
 target_include_directories(prunebench_eval PRIVATE ${PB_GENERATED_DIR})
 
+find_package(CLI11 REQUIRED)
 add_executable(prunebench main.cc)
 target_link_libraries(prunebench PRIVATE prunebench::eval CLI11::CLI11)
 # The program sits at build/prunebench, where the scripts and README expect it.

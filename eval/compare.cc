@@ -4,15 +4,17 @@
 #include <cstdio>
 #include <sstream>
 
-#include "eval/metrics.h"
-#include "eval/report.h"
+#include "eval/metric_table.h"
+#include "eval/summary_schema.h"
 
 namespace pb::eval {
 namespace {
 
-// Counts describe the workload, not its quality: reported, never judged.
-bool Informational(const std::string& metric) {
-  return metric == "truth_cuts" || metric == "proposed_cuts";
+// Which way `metric` improves, from the metric table; kNeither for counts
+// and for names the table does not have (a summary of another version).
+Better DirectionOf(const std::string& metric) {
+  const MetricDef* def = FindMetric(metric);
+  return def ? def->better : Better::kNeither;
 }
 
 const Json& MetricsOf(const Json& summary, const std::string& name) {
@@ -37,8 +39,8 @@ struct ToleranceFile {
   Tolerance errors{0.0, 0.05};
   template <class A>
   void Visit(A& a) {
-    a("rates", rates, "tolerance of rates (precision, recall, F1, accuracy)");
-    a("errors", errors, "tolerance of *_mm error metrics");
+    a("rates", rates, "tolerance of metrics where higher is better (rates, accuracies)");
+    a("errors", errors, "tolerance of metrics where lower is better (errors)");
   }
 };
 
@@ -70,7 +72,7 @@ Tolerances Tolerances::Load(const std::string& path) {
 Tolerance Tolerances::For(const std::string& metric) const {
   const auto it = metrics.find(metric);
   if (it != metrics.end()) return it->second;
-  return HigherIsBetter(metric) ? rates : errors;
+  return DirectionOf(metric) == Better::kHigher ? rates : errors;
 }
 
 bool Comparison::regressed() const {
@@ -85,7 +87,8 @@ Comparison CompareSummaries(const Json& baseline, const Json& current, const Tol
   const Json& cur = MetricsOf(current, current_name);
   Comparison out;
   for (const auto& [key, unused] : base.items()) {
-    if (Informational(key)) continue;
+    const Better better = DirectionOf(key);
+    if (better == Better::kNeither) continue;
     MetricChange c;
     c.metric = key;
     c.baseline = Value(base, key, baseline_name);
@@ -97,7 +100,7 @@ Comparison CompareSummaries(const Json& baseline, const Json& current, const Tol
     } else if (std::isnan(c.current)) {
       c.verdict = "missing";
     } else {
-      const double worse = HigherIsBetter(key) ? c.baseline - c.current : c.current - c.baseline;
+      const double worse = better == Better::kHigher ? c.baseline - c.current : c.current - c.baseline;
       c.verdict = worse > c.allowed + 1e-12 ? "regressed" : worse < -1e-12 ? "improved" : "ok";
     }
     out.changes.push_back(c);

@@ -23,8 +23,8 @@ struct Tolerance {
 };
 
 struct Tolerances {
-  Tolerance rates{0.005, 0.0};   // precision, recall, F1, accuracies
-  Tolerance errors{0.0, 0.05};   // *_mm metrics
+  Tolerance rates{0.005, 0.0};   // metrics where higher is better (precision, recall, F1, accuracies)
+  Tolerance errors{0.0, 0.05};   // metrics where lower is better (errors)
   std::map<std::string, Tolerance> metrics;  // per-metric overrides
 
   // YAML or JSON: {rates: {abs, rel}, errors: {abs, rel}, metrics: {name: {abs, rel}}}.
@@ -44,8 +44,10 @@ struct Comparison {
   bool regressed() const;
 };
 
-// InputError when either document is not a prunebench summary. Only the
-// "metrics" blocks are judged: a "reference" block (eval/reference.h) is the
+// InputError when either document is not a prunebench summary. Each
+// metric is judged in its direction from the metric table (metric_table.h);
+// counts and names the table lacks are not judged. Only the "metrics"
+// blocks are judged: a "reference" block (eval/reference.h) is the
 // run's own yardstick, not a result to hold against a baseline.
 Comparison CompareSummaries(const Json& baseline, const Json& current, const Tolerances& tol,
                             const std::string& baseline_name, const std::string& current_name);

@@ -62,7 +62,8 @@ ProgressFn PrintProgress(const std::string& label) {
                   "%d/%d true cuts found, %d proposed  (%.1f s)\n",
                   label.empty() ? "" : (label + " ").c_str(), done, total, e.index,
                   static_cast<unsigned long long>(e.plant_seed), e.regions, e.frames,
-                  e.fused_points, e.score.headline_matches, e.score.truth_cuts, e.score.pred_cuts,
+                  e.fused_points, int(e.tally.Count("headline_matches")), int(e.tally.Count("truth_cuts")),
+                  int(e.tally.Count("pred_cuts")),
                   e.timing_s.at("grow") + e.timing_s.at("render") + e.timing_s.at("pipeline") +
                       e.timing_s.at("eval"));
     std::cerr << line << std::flush;
@@ -84,7 +85,8 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   SplitArgs(args, &file, &overrides, "the experiment");
   if (file.empty()) file = kDefaultExperiment;
   ConfigDocument doc;
-  const ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides, &doc);
+  ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides, &doc);
+  config.file = file;
   const std::string resolved = ToYaml(config);
 
   fs::path dir = out_arg.empty() ? fs::path("results/runs") / (UtcStamp() + "-" + config.name) : fs::path(out_arg);
@@ -121,30 +123,30 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
 
 // `grow grapevine` parameters: the generator's keys at the top level
 // (`preset=NAME` first sets many of them), the rules for its ground-truth
-// cuts under `rules.` (spur_cordon) and `cane_rules.` (cane_pruned).
+// cuts under `rules.` (`rules.spur.*` for spur_cordon, `rules.cane.*` for
+// cane_pruned), as in experiments.
 struct GrowConfig {
   plants::GrapevineParams vine;
-  agronomy::SpurPruningParams rules;
-  agronomy::CanePruningParams cane_rules;
+  agronomy::PruningRules rules;
   template <class A>
   void Visit(A& a) {
     vine.Visit(a);
-    a("rules", rules, "spur-pruning rules for the ground-truth cuts (spur_cordon)");
-    a("cane_rules", cane_rules, "gentle-pruning rules for the ground-truth cuts (cane_pruned)");
+    a("rules", rules, "pruning rules for the ground-truth cuts");
   }
   void ApplyPreset(const std::string& name) { vine.ApplyPreset(name); }
   void Validate() const { vine.Validate(); }
 };
 
 // `grow pepper` parameters: the generator's keys at the top level
-// (`preset=NAME` first), the leaf-pruning rules of its cuts under `deleafing.`.
+// (`preset=NAME` first), the leaf-pruning rules of its cuts under
+// `rules.deleafing.`, as in experiments.
 struct PepperGrowConfig {
   plants::PepperParams pepper;
-  agronomy::DeleafingParams deleafing;
+  agronomy::PruningRules rules;
   template <class A>
   void Visit(A& a) {
     pepper.Visit(a);
-    a("deleafing", deleafing, "leaf-pruning rules for the ground-truth petiole cuts");
+    a("rules", rules, "pruning rules for the ground-truth cuts (rules.deleafing)");
   }
   void ApplyPreset(const std::string& name) { pepper.ApplyPreset(name); }
   void Validate() const { pepper.Validate(); }
@@ -160,10 +162,10 @@ int Grow(const std::string& species, uint64_t seed, const std::vector<std::strin
   plants::PlantModel plant;
   if (species == "pepper") {
     const PepperGrowConfig cfg = LoadConfig<PepperGrowConfig>(file, overrides);
-    plant = plants::GrowPepper(cfg.pepper, cfg.deleafing, seed);
+    plant = plants::GrowPepper(cfg.pepper, cfg.rules, seed);
   } else {
     const GrowConfig cfg = LoadConfig<GrowConfig>(file, overrides);
-    plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed, cfg.cane_rules);
+    plant = plants::GrowGrapevine(cfg.vine, cfg.rules, seed);
   }
   StagedDir staged(out);  // removed again unless published
   const fs::path& staging = staged.path();
@@ -237,14 +239,15 @@ int Main(int argc, char** argv) {
   grow->add_option("--out", grow_out, "output folder")->required();
 
   std::vector<std::string> render_args;
-  std::string render_trajectory, render_camera, render_out;
-  bool render_preview = false;
-  auto* render = app.add_subcommand("render", "render a scene along a trajectory into a dataset folder");
+  RenderOptions render_options;
+  auto* render = app.add_subcommand(
+      "render", "render an episode of a scene or experiment file along its trajectory into a dataset folder");
   render->add_option("args", render_args, "SCENE.yaml [key=value ...]");
-  render->add_option("--trajectory", render_trajectory, "trajectory type, or a TUM pose list FILE.txt");
-  render->add_option("--camera", render_camera, "camera preset");
-  render->add_option("--out", render_out, "output dataset folder")->required();
-  render->add_flag("--preview", render_preview, "also write DIR/trajectory_preview.png");
+  render->add_option("--trajectory", render_options.trajectory, "trajectory type, or a TUM pose list FILE.txt");
+  render->add_option("--camera", render_options.camera, "camera preset");
+  render->add_option("--episode", render_options.episode, "episode index of the file (default 0)");
+  render->add_option("--out", render_options.out, "output dataset folder")->required();
+  render->add_flag("--preview", render_options.preview, "also write DIR/trajectory_preview.png");
 
   std::string pipe_dataset, pipe_out;
   std::vector<std::string> pipe_args;
@@ -280,7 +283,7 @@ int Main(int argc, char** argv) {
 
   if (*run) return Run(run_args, run_out);
   if (*grow) return Grow(species, seed, grow_args, grow_out);
-  if (*render) return RunRenderCommand(render_args, render_trajectory, render_camera, render_out, render_preview);
+  if (*render) return RunRenderCommand(render_args, render_options);
   if (*pipe) return RunPipelineCommand(pipe_dataset, pipe_args, pipe_out);
   if (*ev) return Eval(truth_path, pred_path, eval_out);
   if (*cmp) return Compare(base_path, cur_path, tol_path);

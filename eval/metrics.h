@@ -1,5 +1,6 @@
-// Cut metrics of one episode and of a whole experiment. Every metric has a
-// one-line definition in MetricDefinitions(), printed in report.md.
+// Scoring: what an episode's outcome tallies (counts and samples), and the
+// metrics the metric table (metric_table.h) computes from the tallies of
+// one episode or of many.
 #pragma once
 
 #include <map>
@@ -7,6 +8,8 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/geometry.h"
+#include "pipeline/pipeline.h"
 #include "plants/agronomy/plant_graph.h"
 #include "plants/plant_model.h"
 
@@ -27,41 +30,38 @@ struct EvalParams {
   void Validate() const;
 };
 
-// Raw counts and errors of one episode; aggregation sums counts and pools errors.
-struct CutScore {
-  int truth_cuts = 0;
-  int pred_cuts = 0;
-  std::map<double, int> tp_at_gate_mm;  // gate (mm) -> matched pairs
-  std::vector<double> error_mm;        // matches at the largest gate
-  std::vector<double> along_mm, perpendicular_mm;
-  int headline_matches = 0;  // matches at the headline gate
-  int type_correct = 0;      // of those, same cut type
-  int in_interval = 0;       // of those, proposed point inside the true valid interval
-  // Pepper: the cut of the lowest petiole (the pepper paper's task), in
-  // episodes whose truth flags one.
-  int lowest_truth = 0;       // episodes with a true lowest cut
-  int lowest_found = 0;       // ... matched by some proposed cut at the headline gate
-  int lowest_identified = 0;  // ... whose proposed lowest cut lies within the headline gate of it
-  std::vector<double> lowest_error_mm;  // distance from the proposed to the true lowest cut
+// Raw tallies of one episode or of many: counts add up, samples pool.
+struct Tally {
+  std::map<std::string, double> counts;
+  std::map<std::string, std::vector<double>> samples;
+
+  void Add(const Tally& other);
+  double Count(const std::string& key) const;  // 0 when absent
+  const std::vector<double>& Samples(const std::string& key) const;  // empty when absent
 };
 
-// Scores proposed cuts against the plant's ground-truth cuts.
-CutScore ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
-                   const EvalParams& params);
-// Sums counts and pools errors.
-CutScore Combine(const std::vector<CutScore>& scores);
+// What scoring sees of an episode: the truth (plant and camera poses) and
+// what the pipeline made of it. Later inputs (reachability, ...) join here.
+struct EpisodeOutcome {
+  const plants::PlantModel& truth;
+  const std::vector<Pose>& X_WC_true;  // per frame; empty when unknown
+  const pipeline::PipelineResult& result;
+};
+
+// Every tally of an episode (the cut tallies below, and any other scorer's).
+Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params);
+
+// The cut tallies: proposed cuts matched to the truth's at each gate.
+Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
+                const EvalParams& params);
+
+// Tally key of the matches at a gate: "tp_10mm".
+std::string MatchesAtGate(double gate_mm);
 
 using Metrics = std::map<std::string, double>;  // NaN where undefined (JSON null)
 
-// Named metrics (cut_precision, cut_recall, cut_f1, per-gate values,
-// cut_error_mm_median, cut_error_mm_p95, ...).
-Metrics ComputeMetrics(const CutScore& score, const EvalParams& params);
-
-// One-line definition of each metric name ComputeMetrics produces.
-std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalParams& params);
-
-// True when a larger value is better (rates); false for errors.
-bool HigherIsBetter(const std::string& metric);
+// Every metric of the table that the tallies support.
+Metrics ComputeMetrics(const Tally& tally, const EvalParams& params);
 
 // Metric name suffix of a gate: 10 -> "10mm", 2.5 -> "2.5mm".
 std::string GateSuffix(double gate_mm);

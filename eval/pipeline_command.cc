@@ -18,6 +18,7 @@ Json OrgansJson(const pipeline::PipelineResult& result) {
   Json j = Json::object();
   j["schema"] = "prunebench.organs/1";
   j["crop"] = result.crop;
+  j["rules"] = result.rules;
   Json organs = Json::array();
   for (const auto& o : result.graph.organs) {
     Json e = Json::object();
@@ -77,7 +78,7 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   const double read_s = std::chrono::duration<double>(Clock::now() - t0).count();
   const auto t1 = Clock::now();
   const pipeline::PipelineResult result =
-      pipeline::RunPipeline(stream, config.pipeline, config.rules, config.deleafing);
+      pipeline::RunPipeline(stream, config.pipeline, config.rules);
   const double pipeline_s = std::chrono::duration<double>(Clock::now() - t1).count();
 
   Json cuts = Json::object();
@@ -96,8 +97,9 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   WriteFileAtomic(staged.path() / "timings.json", DumpJson(timings));
   WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
   staged.Publish();
-  std::printf("%zu frames -> %zu points (%s), %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
-              stream.frames.size(), result.cloud.size(), result.crop.c_str(), result.instances.size(),
+  std::printf("%zu frames -> %zu points (%s, %s rules), %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
+              stream.frames.size(), result.cloud.size(), result.crop.c_str(), result.rules.c_str(),
+              result.instances.size(),
               result.cuts.size(), out.c_str(), read_s, pipeline_s);
   return 0;
 }

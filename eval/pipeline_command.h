@@ -9,8 +9,9 @@
 //   DIR/timings.json        reading and per-stage wall times
 //   DIR/config.resolved.yaml  the pipeline parameters used
 // Overrides take the dotted paths of an experiment: `pipeline.fusion.*`,
-// `pipeline.cluster.*`, ..., `rules.*` for the grapevine's pruning rules and
-// `deleafing.*` for the pepper's (`pipeline.crop` picks the path).
+// `pipeline.cluster.*`, ..., and the pruning rules under `rules.`
+// (`rules.spur.*`, `rules.cane.*`, `rules.deleafing.*`; `pipeline.crop` and
+// `pipeline.training` pick which apply).
 #pragma once
 
 #include <string>
@@ -18,21 +19,18 @@
 
 #include "core/config.h"
 #include "pipeline/pipeline.h"
-#include "plants/agronomy/deleafing.h"
-#include "plants/agronomy/spur_pruning.h"
+#include "plants/agronomy/pruning_rules.h"
 
 namespace pb::eval {
 
 struct PipelineCommandConfig {
   pipeline::PipelineParams pipeline;
-  agronomy::SpurPruningParams rules;
-  agronomy::DeleafingParams deleafing;
+  agronomy::PruningRules rules;
 
   template <class A>
   void Visit(A& a) {
     a("pipeline", pipeline, "perception and pruning pipeline");
     a("rules", rules, "pruning rules the pipeline applies to its estimated graph");
-    a("deleafing", deleafing, "deleafing rules the pepper path applies to its estimated graph");
   }
 };
 

@@ -13,7 +13,7 @@ ExperimentConfig ReferenceConfig(const ExperimentConfig& config) {
            "reference kind '" + config.reference + "' has no reference config");
   ExperimentConfig ref = config;
   ref.reference = "none";
-  ref.sensors = sim::IdealSensors(config.sensors);
+  ref.episode.sensors = sim::IdealSensors(config.episode.sensors);
   return ref;
 }
 

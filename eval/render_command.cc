@@ -6,10 +6,9 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
-#include "core/rng.h"
 #include "core/staged_dir.h"
 #include "eval/trajectory_preview.h"
-#include "plants/grapevine.h"
+#include "eval/episode.h"
 #include "sim/camera.h"
 #include "sim/dataset_io.h"
 #include "sim/sensor_model.h"
@@ -35,27 +34,26 @@ bool LooksLikeFile(const std::string& s) {
 
 }  // namespace
 
-int RunRenderCommand(const std::vector<std::string>& args, const std::string& trajectory,
-                     const std::string& camera, const std::string& out, bool preview) {
+int RunRenderCommand(const std::vector<std::string>& args, const RenderOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (out.empty()) throw InputError("render: --out DIR is required");
+  if (options.out.empty()) throw InputError("render: --out DIR is required");
   std::string file;
   std::vector<std::string> overrides;
   // The flags first, so that a key=value stated as well wins.
-  if (!camera.empty()) {
-    if (!Contains(sim::CameraPresetNames(), camera))
-      throw InputError("--camera '" + camera + "': unknown camera preset; valid presets: " +
+  if (!options.camera.empty()) {
+    if (!Contains(sim::CameraPresetNames(), options.camera))
+      throw InputError("--camera '" + options.camera + "': unknown camera preset; valid presets: " +
                        JoinNames(sim::CameraPresetNames()));
-    overrides.push_back("camera.preset=" + camera);
+    overrides.push_back("camera.preset=" + options.camera);
   }
-  if (!trajectory.empty()) {
-    if (LooksLikeFile(trajectory)) {
+  if (!options.trajectory.empty()) {
+    if (LooksLikeFile(options.trajectory)) {
       overrides.push_back("trajectory.type=file");
-      overrides.push_back("trajectory.file=" + trajectory);
-    } else if (Contains(sim::TrajectoryTypeNames(), trajectory)) {
-      overrides.push_back("trajectory.type=" + trajectory);
+      overrides.push_back("trajectory.file=" + options.trajectory);
+    } else if (Contains(sim::TrajectoryTypeNames(), options.trajectory)) {
+      overrides.push_back("trajectory.type=" + options.trajectory);
     } else {
-      throw InputError("--trajectory '" + trajectory + "': unknown trajectory; valid: " +
+      throw InputError("--trajectory '" + options.trajectory + "': unknown trajectory; valid: " +
                        JoinNames(sim::TrajectoryTypeNames()) + ", or a TUM pose file (FILE.txt)");
     }
   }
@@ -70,50 +68,44 @@ int RunRenderCommand(const std::vector<std::string>& args, const std::string& tr
     }
   }
   if (file.empty()) throw InputError("render: a scene file is required (for example scenes/vine_row.yaml)");
-  const RenderConfig config = LoadConfig<RenderConfig>(file, overrides);
+  const ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides);
+  if (options.episode < 0 || options.episode >= config.episodes)
+    throw InputError("--episode " + std::to_string(options.episode) + ": " + file + " has episodes 0 to " +
+                     std::to_string(config.episodes - 1));
 
-  StagedDir staged(out);
-  const ScenePlants plants =
-      GrowScenePlants(config.plant, config.rules, config.deleafing, config.scene, config.seed,
-                      /*episode=*/0);
-  const sim::Scene scene = sim::AssembleScene(config.scene, plants.target, plants.neighbours);
-  const std::vector<Vec3> targets = sim::TrajectoryTargets(config.trajectory, plants.target);
-  const std::vector<sim::TimedPose> poses = sim::MakeTrajectory(
-      config.trajectory, targets, Rng::Stream(config.seed, 0, "trajectory"));
-  if (poses.empty())
-    throw InputError(file + ": trajectory.target = '" + config.trajectory.target +
-                     "' gives nothing to scan (the plant has no pruning regions); choose another "
-                     "target");
+  const Episode episode = MakeEpisode(config.episode, config.seed, options.episode, file);
+  StagedDir staged(options.out);
   // Frames go to disk as they are rendered: a long scan (thousands of
   // frames at a camera's rate) never sits in memory, and a line every few
   // seconds says how far it is.
-  Rng sensor_rng = Rng::Stream(config.seed, 0, "sensors");
-  const CameraIntrinsics intrinsics = config.sensors.camera.Intrinsics();
-  sim::DatasetWriter writer(staged.path(), intrinsics, sim::CameraInfo::From(config.sensors.camera));
+  const sim::CameraParams& camera = config.episode.sensors.camera;
+  const CameraIntrinsics intrinsics = camera.Intrinsics();
+  sim::DatasetWriter writer(staged.path(), intrinsics, sim::CameraInfo::From(camera));
+  const size_t n = episode.poses.size();
   auto last_line = std::chrono::steady_clock::now();
-  sim::RenderFrames(scene, config.sensors, poses, sensor_rng, [&](size_t k, sim::DatasetFrame&& frame) {
+  RenderEpisode(config.episode, episode, [&](size_t k, sim::DatasetFrame&& frame) {
     writer.Add(frame.sensors, frame.X_WC_true, frame.semantic, frame.instance);
     const auto now = std::chrono::steady_clock::now();
-    if (now - last_line >= std::chrono::seconds(5) && k + 1 < poses.size()) {
-      std::printf("  %s: %zu/%zu frames rendered and written (%.0f s)\n", config.name.c_str(), k + 1,
-                  poses.size(), std::chrono::duration<double>(now - t0).count());
+    if (now - last_line >= std::chrono::seconds(5) && k + 1 < n) {
+      std::printf("  %s: %zu/%zu frames rendered and written (%.0f s)\n", config.name.c_str(), k + 1, n,
+                  std::chrono::duration<double>(now - t0).count());
       std::fflush(stdout);
       last_line = now;
     }
   });
-  writer.Finish(plants.target, plants.neighbours);
+  writer.Finish(episode.plants.target, episode.plants.neighbours);
   WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
-  if (preview)
+  const std::string& type = config.episode.trajectory.type;
+  if (options.preview)
     WriteTrajectoryPreview(staged.path() / "trajectory_preview.png",
-                           config.name + ": " + config.trajectory.type + " trajectory, camera " +
-                               config.sensors.camera.preset,
-                           plants.target, plants.neighbours, targets, poses, intrinsics);
+                           config.name + ": " + type + " trajectory, camera " + camera.preset,
+                           episode.plants.target, episode.plants.neighbours, episode.targets, episode.poses,
+                           intrinsics);
   staged.Publish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%s: %zu frames, trajectory %s, camera %s, %zu neighbours -> %s (%.1f s)\n",
-              config.name.c_str(), poses.size(), config.trajectory.type.c_str(),
-              config.sensors.camera.preset.c_str(), plants.neighbours.size(), out.c_str(), seconds);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s: episode %d, %zu frames, trajectory %s, camera %s, %zu neighbours -> %s (%.1f s)\n",
+              config.name.c_str(), options.episode, n, type.c_str(), camera.preset.c_str(),
+              episode.plants.neighbours.size(), options.out.c_str(), seconds);
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "eval/metric_table.h"
 #include "git_revision.h"  // generated at build time: PB_GIT_REV
 
 namespace pb::eval {
@@ -22,19 +23,23 @@ std::string Cell(double v, int digits) {
   return s.empty() ? "n/a" : s;
 }
 
-const char* const kHeadline[] = {"cut_precision",       "cut_recall",       "cut_f1",
-                                 "cut_error_mm_median", "cut_error_mm_p95", "cut_type_accuracy",
-                                 "cut_in_interval_rate"};
+// The headline metrics, in table order.
+std::vector<const MetricDef*> Headline() {
+  std::vector<const MetricDef*> out;
+  for (const MetricDef& def : MetricTable())
+    if (def.headline) out.push_back(&def);
+  return out;
+}
 
 double Get(const Metrics& m, const std::string& key) {
   const auto it = m.find(key);
   return it == m.end() ? std::nan("") : it->second;
 }
 
-// Digits a metric is printed with: counts whole, errors in mm to 0.01.
+// Digits a metric is printed with, from its unit in the metric table.
 int DigitsOf(const std::string& key) {
-  if (key == "truth_cuts" || key == "proposed_cuts") return 0;
-  return key.find("_mm") != std::string::npos ? 2 : 3;
+  const MetricDef* def = FindMetric(key);
+  return def ? def->digits() : 3;
 }
 
 // A delta with its sign, so that a rise reads apart from a fall.
@@ -55,8 +60,8 @@ std::string KindTitle(std::string kind) {
 // The metrics block's keys, headline metrics first.
 std::vector<std::string> TableOrder(const Metrics& m) {
   std::vector<std::string> keys;
-  for (const char* key : kHeadline)
-    if (m.count(key)) keys.push_back(key);
+  for (const MetricDef* def : Headline())
+    if (m.count(def->name)) keys.push_back(def->name);
   for (const auto& [k, v] : m)
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   return keys;
@@ -99,16 +104,18 @@ Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
 }
 
 std::string EpisodesCsv(const ExperimentResult& result) {
+  std::vector<const MetricDef*> columns;
+  for (const MetricDef& def : MetricTable())
+    if (def.csv_digits >= 0) columns.push_back(&def);
   std::ostringstream os;
-  os << "episode,plant_seed,regions,frames,fused_points,instances,truth_cuts,proposed_cuts,"
-        "cut_precision,cut_recall,cut_f1,cut_error_mm_median,cut_type_accuracy\n";
+  os << "episode,plant_seed,regions,frames,fused_points,instances";
+  for (const MetricDef* def : columns) os << ',' << def->name;
+  os << '\n';
   for (const auto& e : result.episodes) {
-    os << e.index << ',' << e.plant_seed << ',' << e.regions << ',' << e.frames << ','
-       << e.fused_points << ',' << e.instances << ',' << e.score.truth_cuts << ','
-       << e.score.pred_cuts << ',' << Num(Get(e.metrics, "cut_precision")) << ','
-       << Num(Get(e.metrics, "cut_recall")) << ',' << Num(Get(e.metrics, "cut_f1")) << ','
-       << Num(Get(e.metrics, "cut_error_mm_median"), 3) << ','
-       << Num(Get(e.metrics, "cut_type_accuracy")) << '\n';
+    os << e.index << ',' << e.plant_seed << ',' << e.regions << ',' << e.frames << ',' << e.fused_points << ','
+       << e.instances;
+    for (const MetricDef* def : columns) os << ',' << Num(Get(e.metrics, def->name), def->csv_digits);
+    os << '\n';
   }
   return os.str();
 }
@@ -129,14 +136,15 @@ std::string HeadlineTable(const Metrics& m) {
   char line[128];
   std::snprintf(line, sizeof(line), "  %-24s %10s\n", "metric", "value");
   os << line;
-  for (const char* key : kHeadline) {
-    std::snprintf(line, sizeof(line), "  %-24s %10s\n", key, Cell(Get(m, key), DigitsOf(key)).c_str());
+  // The headline metrics, then the counts.
+  std::vector<const MetricDef*> rows = Headline();
+  for (const MetricDef& def : MetricTable())
+    if (def.better == Better::kNeither) rows.push_back(&def);
+  for (const MetricDef* def : rows) {
+    std::snprintf(line, sizeof(line), "  %-24s %10s\n", def->name.c_str(),
+                  Cell(Get(m, def->name), def->digits()).c_str());
     os << line;
   }
-  std::snprintf(line, sizeof(line), "  %-24s %10d\n", "truth_cuts", int(Get(m, "truth_cuts")));
-  os << line;
-  std::snprintf(line, sizeof(line), "  %-24s %10d\n", "proposed_cuts", int(Get(m, "proposed_cuts")));
-  os << line;
   return os.str();
 }
 
@@ -156,12 +164,13 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
   std::ostringstream os;
   os << "# prunebench run: " << config.name << "\n\n";
   os << "- " << VersionString() << "\n- root seed " << config.seed << ", " << result.episodes.size()
-     << " episodes, species " << config.plant.species << ", camera " << config.sensors.camera.preset << " "
-     << config.sensors.camera.width << "x" << config.sensors.camera.height << ", segmentation " << config.sensors.segmentation.preset
-     << ", poses " << config.sensors.pose.preset << ", trajectory "
-     << config.trajectory.type << "\n- resolved configuration: `config.resolved.yaml`\n\n";
+     << " episodes, species " << config.episode.plant.species << ", camera " << config.episode.sensors.camera.preset << " "
+     << config.episode.sensors.camera.width << "x" << config.episode.sensors.camera.height << ", segmentation " << config.episode.sensors.segmentation.preset
+     << ", poses " << config.episode.sensors.pose.preset << ", trajectory "
+     << config.episode.trajectory.type << "\n- resolved configuration: `config.resolved.yaml`\n\n";
   os << "## Headline metrics\n\n| metric | value |\n|---|---|\n";
-  for (const char* key : kHeadline) os << "| " << key << " | " << Cell(Get(result.metrics, key), 3) << " |\n";
+  for (const MetricDef* def : Headline())
+    os << "| " << def->name << " | " << Cell(Get(result.metrics, def->name), 3) << " |\n";
   if (reference) {
     const std::string title = KindTitle(reference->kind);
     const Metrics& ref = reference->result.metrics;
@@ -169,8 +178,8 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
     os << "\n## This run and " << title << "\n\n"
        << "The same episodes (plants, seeds, trajectory poses) run again with ideal sensors: "
           "the camera geometry of this run ("
-       << config.sensors.camera.preset << ", " << config.sensors.camera.width << "x"
-       << config.sensors.camera.height
+       << config.episode.sensors.camera.preset << ", " << config.episode.sensors.camera.width << "x"
+       << config.episode.sensors.camera.height
        << ") with the ideal depth model, perfect segmentation and true poses. Delta = this run - "
        << title << ".";
     if (reference->same_as_run) os << " This run's sensors are already ideal: it is its own reference.";
@@ -192,7 +201,7 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
         "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : result.episodes) {
     os << "| " << e.index << " | " << e.plant_seed << " | " << e.regions << " | " << e.frames << " | "
-       << e.fused_points << " | " << e.score.truth_cuts << " | " << e.score.pred_cuts << " | "
+       << e.fused_points << " | " << Get(e.metrics, "truth_cuts") << " | " << Get(e.metrics, "proposed_cuts") << " | "
        << Cell(Get(e.metrics, "cut_precision"), 3) << " | " << Cell(Get(e.metrics, "cut_recall"), 3)
        << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
        << "](figures/episode_" << e.index << ".png) |\n";

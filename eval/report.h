@@ -9,10 +9,9 @@
 #include "core/file_io.h"
 #include "eval/experiment.h"
 #include "eval/reference.h"
+#include "eval/summary_schema.h"
 
 namespace pb::eval {
-
-inline constexpr const char* kSummarySchema = "prunebench.summary/1";
 
 // With `reference`, summary.json gains the "reference" block and report.md
 // the table of this run next to the reference (eval/reference.h).

@@ -5,7 +5,7 @@
 # given there.
 add_library(prunebench_pipeline
   backproject.cc circle_fit.cc clustering.cc neighbors.cc organ_graph.cc petioles.cc pipeline.cc
-  skeleton.cc voxel_fusion.cc)
+  skeleton.cc voxel_fusion.cc crop_paths.cc registration.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).

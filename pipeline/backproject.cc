@@ -125,8 +125,8 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
   return out;
 }
 
-SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
-                               const BackprojectParams& params, bool filter) {
+CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
+                                const BackprojectParams& params, bool filter) {
   CheckSizes(frame);
   const DepthImage filtered = filter ? FilterDepth(frame, params) : DepthImage{};
   const DepthImage& depth = filter ? filtered : frame.depth;
@@ -137,13 +137,11 @@ SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics&
   PB_CHECK(camera.fx > 0 && camera.fy > 0, "camera focal lengths must be positive");
   const bool* plant = Plant().plant;
 
-  const Eigen::Matrix3d R = frame.X_WC.linear();
-  const Vec3 t = frame.X_WC.translation();
   const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
   const float max_depth = float(params.max_depth);
   const int stride = params.stride;
 
-  SemanticCloud cloud;
+  CameraCloud cloud;
   for (int v = 0; v < depth.height; v += stride) {
     const float* drow = depth.data.data() + size_t(v) * depth.width;
     const uint8_t* lrow = labels.data.data() + size_t(v) * labels.width;
@@ -151,16 +149,35 @@ SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics&
     for (int u = 0; u < depth.width; u += stride) {
       const float z = drow[u];
       if (!(z > 0.0f && z <= max_depth) || !plant[lrow[u]]) continue;
-      // Pepper paper eq. 5, then the reported pose.
-      const Vec3 p_C((u - camera.cx) * inv_fx * z, y_over_z * z, z);
-      SemanticPoint pt;
-      pt.p = (R * p_C + t).cast<float>();
+      // Pepper paper eq. 5.
+      CameraPoint pt;
+      pt.p_C = Vec3((u - camera.cx) * inv_fx * z, y_over_z * z, z);
       pt.cls = lrow[u];
       pt.prob = has_confidence ? float(confidence.at(u, v)) / 255.0f : 1.0f;
       cloud.push_back(pt);
     }
   }
   return cloud;
+}
+
+SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC) {
+  const Eigen::Matrix3d R = X_WC.linear();
+  const Vec3 t = X_WC.translation();
+  SemanticCloud cloud;
+  cloud.reserve(cloud_C.size());
+  for (const CameraPoint& q : cloud_C) {
+    SemanticPoint pt;
+    pt.p = (R * q.p_C + t).cast<float>();
+    pt.cls = q.cls;
+    pt.prob = q.prob;
+    cloud.push_back(pt);
+  }
+  return cloud;
+}
+
+SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
+                               const BackprojectParams& params, bool filter) {
+  return ToWorld(BackprojectToCamera(frame, camera, params, filter), frame.X_WC);
 }
 
 }  // namespace pb::pipeline

@@ -1,12 +1,14 @@
-// Back-projection of labelled depth into a world-frame semantic cloud (the
-// pepper paper's eq. 5 with the reported pose), optionally after a
+// Back-projection of labelled depth into a camera-frame semantic cloud (the
+// pepper paper's eq. 5), placed in the world by a pose, optionally after a
 // label-aware depth filter that takes per-pixel noise and flying pixels out
 // of a noisy sensor's depth (FilterDepth).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/config.h"
+#include "core/geometry.h"
 #include "core/image.h"
 #include "core/semantic_cloud.h"
 #include "core/sensor_stream.h"
@@ -64,8 +66,26 @@ struct BackprojectParams {
 // sloping leaves and the sides of stems keep their slope.
 DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params);
 
-// Points of plant classes only, in the world frame of the frame's reported
-// pose. With `filter` the depth is first passed through FilterDepth.
+// A point of a frame in its camera's optical frame. Kept in double so that
+// placing it in the world later gives the same float point as placing it
+// while back-projecting would.
+struct CameraPoint {
+  Vec3 p_C;
+  uint8_t cls = 0;
+  float prob = 1.0f;
+};
+using CameraCloud = std::vector<CameraPoint>;
+
+// Points of plant classes only, in the camera frame: the pipeline's first
+// stage, before registration decides the pose each frame is placed with.
+// With `filter` the depth is first passed through FilterDepth.
+CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
+                                const BackprojectParams& params, bool filter = false);
+
+// A camera-frame cloud placed in the world by X_WC.
+SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC);
+
+// Both at once with the frame's reported pose (tests, benchmarks).
 SemanticCloud BackprojectFrame(const SensorFrame& frame, const CameraIntrinsics& camera,
                                const BackprojectParams& params, bool filter = false);
 

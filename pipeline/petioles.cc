@@ -243,7 +243,7 @@ bool IsClusteredOrgan(uint8_t cls) {
 // branch it leaves, a piece that something in front split off (or a fork
 // branch whose junction is hidden) on the nearest lower stem within
 // stem_gap.
-std::vector<GraphOrgan> BuildStems(std::vector<const Instance*> stems, const PepperParams& params) {
+std::vector<GraphOrgan> BuildStems(std::vector<const Instance*> stems, const PepperPathParams& params) {
   std::map<const Instance*, float> lowest;  // each instance's lowest point, found once
   for (const Instance* i : stems) {
     float z = std::numeric_limits<float>::infinity();
@@ -303,7 +303,7 @@ std::vector<GraphOrgan> BuildStems(std::vector<const Instance*> stems, const Pep
 // rooted ones first (in root order), then the pieces without a root.
 std::vector<Piece> PetiolePieces(const std::vector<Vec3f>& points,
                                  const std::vector<Vec3f>& stem_points, double tolerance,
-                                 const PepperParams& params) {
+                                 const PepperPathParams& params) {
   int nc = 0;
   const std::vector<int> comp = EuclideanComponents(points, tolerance, &nc);
   std::vector<int> comp_size(size_t(nc), 0);
@@ -401,7 +401,7 @@ std::vector<Piece> PetiolePieces(const std::vector<Vec3f>& points,
 }  // namespace
 
 PepperGraph BuildPepperGraph(const SemanticCloud& cloud, const ClusterParams& cluster,
-                             const PepperParams& params) {
+                             const PepperPathParams& params) {
   // Stems and fruits are instances as the grapevine's organs are; petioles
   // get their own treatment below.
   SemanticCloud others;

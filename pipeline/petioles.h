@@ -22,7 +22,7 @@
 
 namespace pb::pipeline {
 
-struct PepperParams {
+struct PepperPathParams {
   double attach_distance = 0.003;  // m; a petiole point this close to a stem point touches the stem
   // Touching points closer than this are one root (the paper's radius
   // search, which used 1.5 voxels; wider here so that a root seen in
@@ -80,6 +80,6 @@ struct PepperGraph {
 // `cluster` clusters stems and fruits (and, by its tolerance, petiole
 // pieces). Leaf points and points of other classes are ignored.
 PepperGraph BuildPepperGraph(const SemanticCloud& cloud, const ClusterParams& cluster,
-                             const PepperParams& params);
+                             const PepperPathParams& params);
 
 }  // namespace pb::pipeline

@@ -1,14 +1,24 @@
 #include "pipeline/pipeline.h"
 
-#include <chrono>
+#include <array>
+
+#include "pipeline/crop_paths.h"
 
 namespace pb::pipeline {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using agronomy::RuleSet;
 
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
+std::array<size_t, 256> ClassCounts(const SemanticCloud& cloud) {
+  std::array<size_t, 256> counts{};
+  for (const SemanticPoint& p : cloud) ++counts[p.cls];
+  return counts;
+}
+
+size_t CountOf(const std::array<size_t, 256>& counts, const std::vector<SemanticClass>& classes) {
+  size_t n = 0;
+  for (SemanticClass c : classes) n += counts[ToId(c)];
+  return n;
 }
 
 // Whether the depth filter runs (BackprojectParams::depth_filter). "auto"
@@ -29,78 +39,56 @@ bool FilterDepthFor(const SensorStream& stream, const PipelineParams& params) {
 
 std::string ChooseCrop(const SemanticCloud& cloud, const std::string& crop) {
   if (crop != "auto") return crop;
-  size_t vine = 0, pepper = 0;
-  for (const SemanticPoint& p : cloud) {
-    switch (FromId(p.cls)) {
-      case SemanticClass::kTrunk:
-      case SemanticClass::kCordon:
-      case SemanticClass::kArm:
-      case SemanticClass::kSpur:
-      case SemanticClass::kCane:
-      case SemanticClass::kNode:
-        ++vine;
-        break;
-      case SemanticClass::kStem:
-      case SemanticClass::kPetiole:
-      case SemanticClass::kLeaf:
-      case SemanticClass::kFruit:
-        ++pepper;
-        break;
-      default:
-        break;
-    }
+  const std::array<size_t, 256> counts = ClassCounts(cloud);
+  const CropPath* best = &CropPaths().front();
+  size_t best_n = CountOf(counts, best->classes);
+  for (const CropPath& p : CropPaths()) {
+    const size_t n = CountOf(counts, p.classes);
+    if (n > best_n) best = &p, best_n = n;
   }
-  return pepper > vine ? "pepper" : "grapevine";
+  return best->name;
+}
+
+std::string TrainingOf(const SemanticCloud& cloud, const PipelineParams& params) {
+  if (params.training != "auto") return params.training;
+  const std::array<size_t, 256> counts = ClassCounts(cloud);
+  const size_t vine = CountOf(counts, CropPathNamed("grapevine").classes);
+  const size_t cordon = counts[ToId(SemanticClass::kCordon)];
+  return vine > 0 && double(cordon) < params.training_cordon_share * double(vine) ? "cane_pruned"
+                                                                                : "spur_cordon";
 }
 
 PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& params,
-                           const agronomy::SpurPruningParams& rules,
-                           const agronomy::DeleafingParams& deleafing) {
+                           const agronomy::PruningRules& rules) {
   PipelineResult result;
-  double backproject_s = 0.0, fusion_s = 0.0;
   const bool filter = FilterDepthFor(stream, params);
-  VoxelFusion fusion(params.fusion);
-  result.poses.reserve(stream.frames.size());
-  for (const SensorFrame& frame : stream.frames) {
-    result.poses.push_back(frame.X_WC);
-    if (frame.depth.empty()) continue;
-    auto t0 = Clock::now();
-    const SemanticCloud cloud = BackprojectFrame(frame, stream.camera, params.backproject, filter);
-    backproject_s += Seconds(t0);
-    t0 = Clock::now();
-    fusion.Add(cloud);
-    fusion_s += Seconds(t0);
+  auto cloud_of = [&](size_t k) {
+    ScopedStageTimer t(result.timings_s, "backproject");
+    return BackprojectToCamera(stream.frames[k], stream.camera, params.backproject, filter);
+  };
+
+  Registration registration;
+  {
+    ScopedStageTimer t(result.timings_s, "registration");
+    registration = RegisterFrames(stream, cloud_of, params.registration);
   }
-  auto t0 = Clock::now();
-  result.cloud = fusion.Cloud();
-  fusion_s += Seconds(t0);
-  result.timings_s["backproject"] = backproject_s;
-  result.timings_s["fusion"] = fusion_s;
+
+  VoxelFusion fusion(params.fusion);
+  for (size_t k = 0; k < stream.frames.size(); ++k) {
+    if (registration.use[k] != FrameUse::kUsed) continue;
+    const CameraCloud cloud_C = cloud_of(k);
+    ScopedStageTimer t(result.timings_s, "fusion");
+    fusion.Add(ToWorld(cloud_C, registration.X_WC[k]));
+  }
+  {
+    ScopedStageTimer t(result.timings_s, "fusion");
+    result.cloud = fusion.Cloud();
+  }
+  result.poses = std::move(registration.X_WC);
+  result.frame_use = std::move(registration.use);
 
   result.crop = ChooseCrop(result.cloud, params.crop);
-  if (result.crop == "pepper") {
-    t0 = Clock::now();
-    PepperGraph pepper = BuildPepperGraph(result.cloud, params.cluster, params.pepper);
-    result.graph = std::move(pepper.graph);
-    result.instances = std::move(pepper.instances);
-    result.timings_s["pepper"] = Seconds(t0);
-    t0 = Clock::now();
-    result.cuts = agronomy::DeleafPetioles(result.graph, deleafing);
-    result.timings_s["rules"] = Seconds(t0);
-    return result;
-  }
-
-  t0 = Clock::now();
-  result.instances = ClusterInstances(result.cloud, params.cluster);
-  result.timings_s["cluster"] = Seconds(t0);
-
-  t0 = Clock::now();
-  result.graph = BuildOrganGraph(result.instances, params.graph, rules.thickness_span);
-  result.timings_s["graph"] = Seconds(t0);
-
-  t0 = Clock::now();
-  result.cuts = agronomy::PruneSpurRegions(result.graph, rules);
-  result.timings_s["rules"] = Seconds(t0);
+  CropPathNamed(result.crop).run(params, rules, &result);
   return result;
 }
 

@@ -1,5 +1,12 @@
 // The perception and pruning stack under test: sensor frames in, proposed
 // cuts out. Reads only what a robot has (core::SensorStream); never truth.
+//
+// Stages, each timed under its name in PipelineResult::timings_s:
+//   backproject   each frame's labelled depth into its camera frame
+//   registration  reported poses -> the poses frames are placed with
+//   fusion        max-probability voxel fusion of the placed clouds
+//   then the crop path chosen from the table in crop_paths.h (grapevine:
+//   cluster, graph, rules; pepper: pepper, rules).
 #pragma once
 
 #include <map>
@@ -8,31 +15,51 @@
 
 #include "core/config.h"
 #include "core/sensor_stream.h"
+#include "core/stage_timer.h"
 #include "pipeline/backproject.h"
 #include "pipeline/clustering.h"
 #include "pipeline/organ_graph.h"
 #include "pipeline/petioles.h"
+#include "pipeline/registration.h"
 #include "pipeline/voxel_fusion.h"
-#include "plants/agronomy/deleafing.h"
-#include "plants/agronomy/spur_pruning.h"
+#include "plants/agronomy/pruning_rules.h"
 
 namespace pb::pipeline {
 
+// "auto" and the names of the crop paths (crop_paths.h).
+std::vector<std::string> CropChoices();
+
 struct PipelineParams {
-  // The crop whose path runs after fusion: grapevine (organ graph, spur
-  // pruning rules), pepper (petioles, deleafing rules), or auto (ChooseCrop).
+  // The crop path that runs after fusion (crop_paths.h), or auto: the path
+  // whose classes hold most of the fused points.
   std::string crop = "auto";
+  // The form the vines are trained in, which picks their rule set:
+  // spur_cordon (rules.spur), cane_pruned (rules.cane), or auto: from what
+  // the fused cloud shows (TrainingOf).
+  std::string training = "auto";
+  // auto: cordon points at least this share of the vine's wood and node
+  // points make a spur-pruned cordon; a cane-pruned head has no cordon.
+  double training_cordon_share = 0.02;
   BackprojectParams backproject;
+  RegistrationParams registration;
   FusionParams fusion;
   ClusterParams cluster;
   GraphParams graph;
-  PepperParams pepper;
+  PepperPathParams pepper;
 
   template <class A>
   void Visit(A& a) {
-    a("crop", crop, "crop path: auto (pepper when pepper-class points outnumber grapevine ones), "
-      "grapevine or pepper", Choices{"auto", "grapevine", "pepper"});
+    a("crop", crop, "crop path: auto (the path whose classes hold most fused points), grapevine or pepper",
+      Choices(CropChoices()));
+    a("training", training,
+      "grapevine training form, picking the rule set: auto (from the fused cloud), spur_cordon "
+      "(rules.spur) or cane_pruned (rules.cane)",
+      Choices{"auto", "spur_cordon", "cane_pruned"});
+    a("training_cordon_share", training_cordon_share,
+      "training auto: least share of cordon points among the vine's wood and node points for spur_cordon",
+      Range{0.0, 1.0});
     a("backproject", backproject, "depth back-projection");
+    a("registration", registration, "pose registration of the frames");
     a("fusion", fusion, "max-probability voxel fusion");
     a("cluster", cluster, "organ instance clustering");
     a("graph", graph, "grapevine organ graph and thickness");
@@ -41,24 +68,26 @@ struct PipelineParams {
 };
 
 struct PipelineResult {
-  std::string crop;  // the path that ran: "grapevine" or "pepper"
+  std::string crop;   // the path that ran: "grapevine" or "pepper"
+  std::string rules;  // the rule set it applied: "spur", "cane" or "deleafing"
   std::vector<agronomy::Cut> cuts;
   SemanticCloud cloud;  // fused
   std::vector<Instance> instances;
   agronomy::PlantGraph graph;
-  std::vector<Pose> poses;  // the poses the pipeline used, per frame
-  std::map<std::string, double> timings_s;  // per stage, wall time
+  std::vector<Pose> poses;         // the poses the pipeline used, per frame
+  std::vector<FrameUse> frame_use;  // per frame: fused, or why not
+  StageTimes timings_s;             // per stage, wall time
 };
 
-// The crop of a fused cloud for `crop` = "auto": pepper when its stem,
-// petiole, leaf and fruit points outnumber its trunk, cordon, arm, spur,
-// cane and node points, else grapevine (so an empty cloud takes the
-// default experiment's path). Other values are returned as they are.
+// The crop of a fused cloud for `crop` = "auto": the path of the table
+// whose classes hold most of its points, the first on a tie (so an empty
+// cloud takes the grapevine path). Other values are returned as they are.
 std::string ChooseCrop(const SemanticCloud& cloud, const std::string& crop);
 
-// `rules` prune a grapevine's estimated graph, `deleafing` a pepper's.
+// "spur_cordon" or "cane_pruned" for `params.training` on a fused cloud.
+std::string TrainingOf(const SemanticCloud& cloud, const PipelineParams& params);
+
 PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& params,
-                           const agronomy::SpurPruningParams& rules,
-                           const agronomy::DeleafingParams& deleafing = {});
+                           const agronomy::PruningRules& rules);
 
 }  // namespace pb::pipeline

@@ -1,7 +1,7 @@
 # plants/agronomy: pruning rules on a PlantGraph; linked by the pipeline too.
 add_library(prunebench_agronomy
   agronomy/plant_graph.cc agronomy/spur_pruning.cc agronomy/cane_pruning.cc
-  agronomy/deleafing.cc)
+  agronomy/deleafing.cc agronomy/pruning_rules.cc)
 add_library(prunebench::agronomy ALIAS prunebench_agronomy)
 target_link_libraries(prunebench_agronomy PUBLIC prunebench::core)
 

@@ -286,7 +286,7 @@ DiameterRange MakeDiameterRange(const GrapevineParams& gp, double threshold) {
     throw InputError("cane_diameter_min (" + FormatDouble(gp.cane_diameter_min) + ") .. cane_diameter_max (" +
                      FormatDouble(gp.cane_diameter_max) + ") lies inside the threshold_clearance band [" +
                      FormatDouble(band_lo) + ", " + FormatDouble(band_hi) +
-                     "] around rules.thickness_threshold; widen the range or lower threshold_clearance");
+                     "] around rules.spur.thickness_threshold; widen the range or lower threshold_clearance");
   }
   return d;
 }
@@ -436,10 +436,10 @@ std::vector<double> SpurPositions(const GrapevineParams& gp, int n, double s_lo,
   return u;
 }
 
-void GrowSpurCordon(const GrapevineParams& gp, const agronomy::SpurPruningParams& rules,
+void GrowSpurCordon(const GrapevineParams& gp, const agronomy::PruningRules& rules,
                     const Trellis& trellis, VineBuilder& b, PlantModel& plant, Rng& rng) {
-  const DiameterRange diameters = MakeDiameterRange(gp, rules.thickness_threshold);
-  const int min_nodes = rules.spur_nodes + 2;
+  const DiameterRange diameters = MakeDiameterRange(gp, rules.spur.thickness_threshold);
+  const int min_nodes = rules.spur.spur_nodes + 2;
   Rng trunk_rng = rng.Fork("trunk");
   const int trunk = GrowTrunk(gp, trellis, b, trunk_rng);
   const Polyline trunk_axis = b.Axis(trunk);
@@ -547,7 +547,7 @@ void GrowSpurCordon(const GrapevineParams& gp, const agronomy::SpurPruningParams
     region.id = int(plant.regions.size());
     plant.regions.push_back(std::move(region));
   }
-  plant.cuts = agronomy::PruneSpurRegions(ToPlantGraph(plant, rules.thickness_span), rules);
+  plant.cuts = agronomy::Prune(ToPlantGraph(plant, rules.thickness_span), rules, agronomy::RuleSet::kSpur);
 }
 
 // --- cane_pruned -------------------------------------------------------------
@@ -607,10 +607,10 @@ std::optional<int> GrowHeadWood(SemanticClass cls, int age, int trunk, const Pol
   return std::nullopt;
 }
 
-void GrowCanePruned(const GrapevineParams& gp, const agronomy::SpurPruningParams& rules,
-                    const agronomy::CanePruningParams& cane_rules, const Trellis& trellis, VineBuilder& b,
+void GrowCanePruned(const GrapevineParams& gp, const agronomy::PruningRules& rules,
+                    const Trellis& trellis, VineBuilder& b,
                     PlantModel& plant, Rng& rng) {
-  const DiameterRange diameters = MakeDiameterRange(gp, rules.thickness_threshold);
+  const DiameterRange diameters = MakeDiameterRange(gp, rules.spur.thickness_threshold);
   constexpr int kMinNodes = 3;  // a future spur needs three
   Rng trunk_rng = rng.Fork("trunk");
   const int trunk = GrowTrunk(gp, trellis, b, trunk_rng);
@@ -733,34 +733,32 @@ void GrowCanePruned(const GrapevineParams& gp, const agronomy::SpurPruningParams
 
   Rng crng = rng.Fork("canes");
   for (const CaneSpec& c : canes) b.AddCane(c, crng);  // no room: one cane fewer
-  agronomy::PlantGraph graph = ToPlantGraph(plant, cane_rules.thickness_span);
+  agronomy::PlantGraph graph = ToPlantGraph(plant, rules.thickness_span);
   plant.regions = agronomy::CaneSides(graph);
   graph.regions = plant.regions;
-  plant.cuts = agronomy::PruneCanes(graph, cane_rules);
+  plant.cuts = agronomy::Prune(graph, rules, agronomy::RuleSet::kCane);
 }
 
 }  // namespace
 
-PlantModel GrowGrapevine(const GrapevineParams& params, const agronomy::SpurPruningParams& rules,
-                         uint64_t seed, const agronomy::CanePruningParams& cane_rules) {
+PlantModel GrowGrapevine(const GrapevineParams& params, const agronomy::PruningRules& rules,
+                         uint64_t seed) {
   params.Validate();
   rules.Validate();
-  cane_rules.Validate();
   PlantModel plant;
   plant.species = "grapevine";
   plant.seed = seed;
   plant.params =
-      Json{{"grapevine", ToJson(params)}, {"rules", ToJson(rules)}, {"cane_rules", ToJson(cane_rules)}};
+      Json{{"grapevine", ToJson(params)}, {"rules", ToJson(rules)}};
   plant.trellis = MakeTrellis(params);
   const bool spur = params.training == "spur_cordon";
-  VineBuilder builder(params, spur ? rules.thickness_span : cane_rules.thickness_span,
-                      cane_rules.bud_vertical_deg, &plant);
+  VineBuilder builder(params, rules.thickness_span, rules.cane.bud_vertical_deg, &plant);
   builder.SetTrellis(*plant.trellis, 0.0);
   Rng rng = Rng::Stream(seed, 0, "grapevine");
   if (spur) {
     GrowSpurCordon(params, rules, *plant.trellis, builder, plant, rng);
   } else {
-    GrowCanePruned(params, rules, cane_rules, *plant.trellis, builder, plant, rng);
+    GrowCanePruned(params, rules, *plant.trellis, builder, plant, rng);
   }
   return plant;
 }

@@ -18,8 +18,7 @@
 #include <vector>
 
 #include "core/config.h"
-#include "plants/agronomy/cane_pruning.h"
-#include "plants/agronomy/spur_pruning.h"
+#include "plants/agronomy/pruning_rules.h"
 #include "plants/plant_model.h"
 
 namespace pb::plants {
@@ -162,7 +161,7 @@ struct GrapevineParams {
     a("cane_length_max", cane_length_max, "longest cane (m)", Range{0.05, 3.0});
     a("cane_diameter_min", cane_diameter_min, "thinnest cane, basal mean (m)", Range{0.002, 0.03});
     a("cane_diameter_max", cane_diameter_max, "thickest cane, basal mean (m)", Range{0.002, 0.03});
-    a("thin_cane_share", thin_cane_share, "share of canes thinner than rules.thickness_threshold",
+    a("thin_cane_share", thin_cane_share, "share of canes thinner than rules.spur.thickness_threshold",
       Range{0.0, 1.0});
     a("cane_taper", cane_taper, "fractional diameter loss from cane base to tip", Range{0.0, 0.9});
     a("internode_min", internode_min, "shortest internode (m)", Range{0.01, 0.2});
@@ -191,10 +190,10 @@ struct GrapevineParams {
 // The preset names ApplyPreset accepts.
 const std::vector<std::string>& GrapevinePresets();
 
-// Grows one vine from `seed` and adds its ground-truth cuts: `rules` for
-// spur_cordon, `cane_rules` for cane_pruned. plant.params records the
-// generator's and both rule sets' parameters.
-PlantModel GrowGrapevine(const GrapevineParams& params, const agronomy::SpurPruningParams& rules,
-                         uint64_t seed, const agronomy::CanePruningParams& cane_rules = {});
+// Grows one vine from `seed` and adds its ground-truth cuts: `rules.spur`
+// for spur_cordon, `rules.cane` for cane_pruned. plant.params records the
+// generator's and the rules' parameters.
+PlantModel GrowGrapevine(const GrapevineParams& params, const agronomy::PruningRules& rules,
+                         uint64_t seed);
 
 }  // namespace pb::plants

@@ -580,9 +580,9 @@ void PepperParams::Validate() const {
                      FormatDouble(stem_diameter_mature) + ")");
 }
 
-PlantModel GrowPepper(const PepperParams& params, const agronomy::DeleafingParams& deleafing, uint64_t seed) {
+PlantModel GrowPepper(const PepperParams& params, const agronomy::PruningRules& rules, uint64_t seed) {
   params.Validate();
-  deleafing.Validate();
+  rules.Validate();
   Rng rng = Rng::Stream(seed, 0, "pepper");
   const double stage =
       std::clamp(params.growth_stage + rng.Uniform(-1.0, 1.0) * params.growth_stage_spread, 0.0, 1.0);
@@ -598,9 +598,9 @@ PlantModel GrowPepper(const PepperParams& params, const agronomy::DeleafingParam
   PepperGrower grower(params, stage, &plant);
   grower.Grow(rng);
   plant.params = Json{{"pepper", ToJson(params)},
-                      {"deleafing", ToJson(deleafing)},
+                      {"rules", ToJson(rules)},
                       {"drawn", Json{{"growth_stage", stage}, {"dropped_leaves", grower.dropped_leaves()}}}};
-  plant.cuts = agronomy::DeleafPetioles(ToPlantGraph(plant, 0.15), deleafing);
+  plant.cuts = agronomy::Prune(ToPlantGraph(plant, rules.thickness_span), rules, agronomy::RuleSet::kDeleafing);
   return plant;
 }
 

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "core/config.h"
-#include "plants/agronomy/deleafing.h"
+#include "plants/agronomy/pruning_rules.h"
 #include "plants/plant_model.h"
 
 namespace pb::plants {
@@ -153,10 +153,9 @@ struct PepperParams {
 // The preset names ApplyPreset accepts.
 const std::vector<std::string>& PepperPresets();
 
-// Grows one plant from `seed` and adds its ground-truth cuts by `deleafing`.
-// plant.params records the generator's and the rules' parameters and the
-// growth stage drawn for this plant.
-PlantModel GrowPepper(const PepperParams& params, const agronomy::DeleafingParams& deleafing,
-                      uint64_t seed);
+// Grows one plant from `seed` and adds its ground-truth cuts by
+// `rules.deleafing`. plant.params records the generator's and the rules'
+// parameters and the growth stage drawn for this plant.
+PlantModel GrowPepper(const PepperParams& params, const agronomy::PruningRules& rules, uint64_t seed);
 
 }  // namespace pb::plants

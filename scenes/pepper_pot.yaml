@@ -8,7 +8,7 @@
 #
 # The plant is a lab_potted sweet pepper (plants/pepper.h) in its pot with
 # soil (drawn with scene.trellis); the truth cuts are every petiole's
-# (deleafing.policy: all), the lowest flagged.
+# (rules.deleafing.policy: all), the lowest flagged.
 name: pepper_pot
 seed: 1
 plant:

@@ -388,8 +388,6 @@ void CanePruningParams::Validate() const {
   if (!(thickness_min <= thickness_max))
     fail("thickness_min (" + FormatDouble(thickness_min) + ") must not exceed thickness_max (" +
          FormatDouble(thickness_max) + ")");
-  if (!(std::isfinite(thickness_span) && thickness_span > 0))
-    fail("thickness_span (" + FormatDouble(thickness_span) + ") must be a positive length (m)");
   if (!(fruiting_min_length > 0))
     fail("fruiting_min_length (" + FormatDouble(fruiting_min_length) + ") must be positive");
   if (fruiting_min_nodes < 1)
@@ -442,7 +440,7 @@ std::vector<CaneRank> RankCanes(const PlantGraph& graph, const CanePruningParams
     const CaneNodes nodes = NodesOf(graph, o.id);
     const double length = o.axis.length();
     const double dist = DistanceFromHead(graph, root, o);
-    const double d = MeanBasalDiameter(o, p.thickness_span);
+    const double d = o.diameter;  // over PruningRules::thickness_span (the graph's builder)
     const bool one_year = AgeOf(o) == 1;
     const bool buds = FutureSpurNode(graph, o, nodes, p).has_value();
     const double age = one_year ? p.reward_one_year : -p.penalty_two_year;

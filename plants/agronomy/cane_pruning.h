@@ -19,7 +19,6 @@
 namespace pb::agronomy {
 
 struct CanePruningParams {
-  double thickness_span = 0.15;      // m; cane thickness = mean diameter over this basal span
   double thickness_min = 0.007;      // m; adequate thickness of a fruiting cane or future spur ...
   double thickness_max = 0.012;      // m; ... up to this (thicker: bull canes)
   double fruiting_min_length = 0.5;  // m; a fruiting cane is at least this long
@@ -45,8 +44,6 @@ struct CanePruningParams {
 
   template <class A>
   void Visit(A& a) {
-    a("thickness_span", thickness_span, "basal length over which cane thickness is averaged (m)",
-      Range{0.01, 1.0});
     a("thickness_min", thickness_min, "least adequate cane thickness (m)", Range{0.001, 0.05});
     a("thickness_max", thickness_max, "greatest adequate cane thickness (m)", Range{0.001, 0.05});
     a("fruiting_min_length", fruiting_min_length, "least length of a fruiting cane (m)", Range{0.05, 3.0});

@@ -120,8 +120,6 @@ void SpurPruningParams::Validate() const {
   if (base_bud_nodes > spur_nodes)
     fail("base_bud_nodes (" + std::to_string(base_bud_nodes) + ") must not exceed spur_nodes (" +
          std::to_string(spur_nodes) + ")");
-  if (!(std::isfinite(thickness_span) && thickness_span > 0))
-    fail("thickness_span (" + FormatDouble(thickness_span) + ") must be a positive length (m)");
   if (!(interval_margin >= 0 && interval_margin < 0.5))
     fail("interval_margin (" + FormatDouble(interval_margin) + ") must be in [0, 0.5)");
 }

@@ -17,7 +17,6 @@ struct SpurPruningParams {
   double thickness_threshold = 0.007;  // m; canes thinner than this are cut to the base bud
   int spur_nodes = 2;                  // count nodes kept by spur and replacement cuts
   int base_bud_nodes = 1;              // nodes kept by a base-bud cut
-  double thickness_span = 0.15;        // m; cane thickness = mean diameter over this basal span
   double interval_margin = 0.15;       // share of the internode kept clear at each end of valid_s
 
   template <class A>
@@ -26,8 +25,6 @@ struct SpurPruningParams {
       "cane diameter (m) below which a cane is cut to its base bud", Range{0.001, 0.03});
     a("spur_nodes", spur_nodes, "count nodes kept by spur and replacement cuts", Range{1, 10});
     a("base_bud_nodes", base_bud_nodes, "nodes kept by a base-bud cut", Range{1, 5});
-    a("thickness_span", thickness_span,
-      "basal length of a cane (m) over which its thickness is averaged", Range{0.01, 1.0});
     a("interval_margin", interval_margin,
       "share of the internode excluded at each end of a cut's valid interval", Range{0.0, 0.45});
   }

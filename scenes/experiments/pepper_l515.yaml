@@ -16,9 +16,10 @@ plant:
   species: pepper
   pepper:
     preset: lab_potted
-deleafing:
-  policy: lowest_k
-  k: 1
+rules:
+  deleafing:
+    policy: lowest_k
+    k: 1
 scene:
   trellis: true
   neighbour_rows: 0

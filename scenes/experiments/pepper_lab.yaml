@@ -20,9 +20,10 @@ plant:
   species: pepper
   pepper:
     preset: lab_potted
-deleafing:
-  policy: lowest_k
-  k: 1
+rules:
+  deleafing:
+    policy: lowest_k
+    k: 1
 scene:
   trellis: true          # draws the plant's pot with its soil
   neighbour_rows: 0

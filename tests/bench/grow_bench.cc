@@ -10,7 +10,7 @@ namespace {
 void BM_GrowGrapevine(benchmark::State& state, const std::string& preset) {
   pb::plants::GrapevineParams params;
   params.ApplyPreset(preset);
-  const pb::agronomy::SpurPruningParams rules;
+  const pb::agronomy::PruningRules rules;
   uint64_t seed = 1;
   size_t organs = 0, cuts = 0;
   for (auto _ : state) {
@@ -38,7 +38,7 @@ void BM_GrowPepper(benchmark::State& state, const std::string& preset, double st
     params.growth_stage = stage;
     params.growth_stage_spread = 0;
   }
-  const pb::agronomy::DeleafingParams rules;
+  const pb::agronomy::PruningRules rules;
   uint64_t seed = 1;
   size_t organs = 0, cuts = 0;
   for (auto _ : state) {

@@ -24,7 +24,7 @@ struct BenchScene {
   CameraIntrinsics camera = CameraParams{}.Intrinsics();  // 640 x 480
   std::vector<TimedPose> poses;
   BenchScene() {
-    plant = plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+    plant = plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::PruningRules{}, 1);
     std::vector<Vec3> targets;
     for (const auto& region : plant.regions) targets.push_back(region.anchor);
     scene = AssembleScene(SceneParams{}, plant);

@@ -174,10 +174,10 @@ TEST_F(Cli, GrowPepperWritesItsFilesDeterministicallyAndValidates) {
   const pb::Json plant = pb::ParseJson(json, "plant.json");
   EXPECT_EQ(plant["species"], "pepper");
   EXPECT_EQ(plant["params"]["pepper"]["preset"], "greenhouse");
-  EXPECT_EQ(plant["params"]["deleafing"]["policy"], "all");
+  EXPECT_EQ(plant["params"]["rules"]["deleafing"]["policy"], "all");
   EXPECT_TRUE(plant.contains("pot"));
   // Rules and generator keys from the command line land in plant.json.
-  const Result k = RunCli("grow pepper --seed 3 deleafing.policy=lowest_k deleafing.k=2 leaf_aspect=0.5 --out " +
+  const Result k = RunCli("grow pepper --seed 3 rules.deleafing.policy=lowest_k rules.deleafing.k=2 leaf_aspect=0.5 --out " +
                           Out("pk"));
   ASSERT_EQ(k.code, 0) << k.output;
   const pb::Json two = pb::ReadJsonFile(Out("pk") + "/plant.json");
@@ -185,7 +185,7 @@ TEST_F(Cli, GrowPepperWritesItsFilesDeterministicallyAndValidates) {
   EXPECT_EQ(two["params"]["pepper"]["leaf_aspect"], 0.5);
   // Invalid parameters exit 2 naming the parameter, and write nothing.
   for (const std::string bad : {"leaf_length_min=0.5", "leaf_length_min=0.2 leaf_length_max=0.1",
-                                "preset=jungle", "deleafing.policy=most", "growth_stage=2"}) {
+                                "preset=jungle", "rules.deleafing.policy=most", "growth_stage=2"}) {
     const std::string key = bad.substr(0, bad.find('='));
     const Result r = RunCli("grow pepper --seed 3 " + bad + " --out " + Out("bad"));
     EXPECT_EQ(r.code, 2) << bad << "\n" << r.output;

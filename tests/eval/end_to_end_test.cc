@@ -43,7 +43,7 @@ TEST(EndToEnd, SameSeedSameBytesOtherSeedOtherPlants) {
 TEST(EndToEnd, MujocoFramesGiveTheSameCuts) {
   const ExperimentConfig embree = SmallConfig(11);
   ExperimentConfig mujoco = embree;
-  mujoco.sensors.renderer.engine = "mujoco";
+  mujoco.episode.sensors.renderer.engine = "mujoco";
   const ExperimentResult e = RunExperiment(embree, "", nullptr);
   const ExperimentResult m = RunExperiment(mujoco, "", nullptr);
   EXPECT_EQ(m.metrics.at("truth_cuts"), e.metrics.at("truth_cuts"));
@@ -66,7 +66,7 @@ TEST(EndToEnd, PepperLabFindsTheLowestPetiole) {
   EXPECT_GE(m.at("lowest_cut_identified_rate"), 0.9);
   EXPECT_GE(m.at("lowest_cut_found_rate"), 0.9);
   EXPECT_EQ(m.at("truth_cuts"), 10);
-  for (const auto& e : r.episodes) EXPECT_EQ(e.score.truth_cuts, 1) << "lowest_k = 1: one true cut per plant";
+  for (const auto& e : r.episodes) EXPECT_EQ(e.tally.Count("truth_cuts"), 1) << "lowest_k = 1: one true cut per plant";
 }
 
 }  // namespace

@@ -38,11 +38,11 @@ ExperimentConfig Realistic() {
 
 TEST(IdealSensors, KeepTheCameraGeometryAndDropEveryError) {
   const ExperimentConfig config = Realistic();
-  ASSERT_EQ(config.sensors.camera.depth.model, "stereo");
-  ASSERT_NE(config.sensors.segmentation.preset, "perfect");
-  ASSERT_NE(config.sensors.pose.preset, "true");
-  const sim::SensorParams ideal = sim::IdealSensors(config.sensors);
-  const sim::CameraParams& c = config.sensors.camera;
+  ASSERT_EQ(config.episode.sensors.camera.depth.model, "stereo");
+  ASSERT_NE(config.episode.sensors.segmentation.preset, "perfect");
+  ASSERT_NE(config.episode.sensors.pose.preset, "true");
+  const sim::SensorParams ideal = sim::IdealSensors(config.episode.sensors);
+  const sim::CameraParams& c = config.episode.sensors.camera;
   EXPECT_EQ(ideal.camera.preset, c.preset);
   EXPECT_EQ(ideal.camera.width, c.width);
   EXPECT_EQ(ideal.camera.height, c.height);
@@ -63,7 +63,7 @@ TEST(ReferenceConfig, ChangesOnlyTheSensors) {
   EXPECT_NE(ToYaml(ref), ToYaml(config));
   // Put the sensors and the key back: nothing else may differ (plants,
   // seeds, trajectory, pipeline), or the delta would not be the sensors'.
-  ref.sensors = config.sensors;
+  ref.episode.sensors = config.episode.sensors;
   ref.reference = config.reference;
   EXPECT_EQ(ToYaml(ref), ToYaml(config));
 }

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "pipeline/pipeline.h"
-#include "plants/agronomy/deleafing.h"
+#include "plants/agronomy/pruning_rules.h"
 #include "tests/pipeline/synthetic.h"
 
 namespace pb::pipeline {
@@ -123,14 +123,14 @@ TEST(PepperPath, EveryPetioleIsFoundAttachedAndCutWhereTheRulesSay) {
   options.hidden_petiole = 2;
   const testing::PepperPlant plant = testing::MakePepperPlant(options);
   const SensorStream stream = RenderPlant(plant.scene, {0, 45, 90, 135, 180, 225, 270, 315});
-  const agronomy::DeleafingParams rules;  // policy all: a cut on every petiole
-  const PipelineResult result = RunPipeline(stream, PepperParamsFor("pepper"), {}, rules);
+  const agronomy::PruningRules rules;  // deleafing policy all: a cut on every petiole
+  const PipelineResult result = RunPipeline(stream, PepperParamsFor("pepper"), rules);
   RecordProperty("pepper_stage_ms", std::to_string(1e3 * result.timings_s.at("pepper")));
   ASSERT_EQ(result.crop, "pepper");
   ASSERT_TRUE(result.timings_s.count("rules"));
 
   const PlantGraph truth = TrueGraph(plant);
-  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(truth, rules);
+  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(truth, rules.deleafing);
   ASSERT_EQ(true_cuts.size(), plant.petiole_axes.size());
   const size_t first_true_petiole = plant.stem_axes.size();
 
@@ -219,16 +219,16 @@ TEST(PepperPath, AutoPicksPepperForAPepperAndGrapevineOtherwise) {
 TEST(PepperPath, OneSidedScanStillAttachesEveryPetiole) {
   const testing::PepperPlant plant = testing::MakePepperPlant();
   const SensorStream stream = RenderPlant(plant.scene, {-60, -30, 0, 30, 60});
-  agronomy::DeleafingParams rules;
-  rules.policy = "lowest_k";
-  const PipelineResult result = RunPipeline(stream, PepperParamsFor("auto"), {}, rules);
+  agronomy::PruningRules rules;
+  rules.deleafing.policy = "lowest_k";
+  const PipelineResult result = RunPipeline(stream, PepperParamsFor("auto"), rules);
   for (size_t k = 0; k < plant.petiole_axes.size(); ++k) {
     SCOPED_TRACE("true petiole " + std::to_string(k));
     const int m = MatchPetiole(result.graph, plant.petiole_axes[k]);
     ASSERT_GE(m, 0);
     EXPECT_GE(result.graph.organ(m).parent, 0);
   }
-  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(TrueGraph(plant), rules);
+  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(TrueGraph(plant), rules.deleafing);
   ASSERT_EQ(result.cuts.size(), 1u);
   ASSERT_EQ(true_cuts.size(), 1u);
   EXPECT_TRUE(result.cuts[0].lowest);
@@ -326,10 +326,10 @@ TEST(PepperPath, LowestCutSurvivesToFDepthNoiseAndLabelBlobs) {
     testing::AddSensorErrors(stream.camera, errors, &frame);
     ++errors.seed;
   }
-  agronomy::DeleafingParams rules;
-  rules.policy = "lowest_k";
-  const PipelineResult result = RunPipeline(stream, PepperParamsFor("pepper"), {}, rules);
-  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(TrueGraph(plant), rules);
+  agronomy::PruningRules rules;
+  rules.deleafing.policy = "lowest_k";
+  const PipelineResult result = RunPipeline(stream, PepperParamsFor("pepper"), rules);
+  const std::vector<Cut> true_cuts = agronomy::DeleafPetioles(TrueGraph(plant), rules.deleafing);
   ASSERT_EQ(true_cuts.size(), 1u);
   ASSERT_EQ(result.cuts.size(), 1u);
   EXPECT_TRUE(result.cuts[0].lowest);

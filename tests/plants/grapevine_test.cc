@@ -68,8 +68,7 @@ class Vines : public ::testing::TestWithParam<std::string> {
   }
   const std::vector<PlantModel>& plants() const { return Grown(GetParam()); }
   GrapevineParams params() const { return Preset(GetParam()); }
-  const agronomy::SpurPruningParams rules_{};
-  const agronomy::CanePruningParams cane_rules_{};
+  const agronomy::PruningRules rules_{};
 };
 
 INSTANTIATE_TEST_SUITE_P(Presets, Vines,
@@ -100,12 +99,10 @@ TEST_P(Vines, ParamsAreRecordedAndGrowTheSameVineAgain) {
   const PlantModel& plant = plants()[0];
   const Json& recorded = plant.params;
   const auto gp = FromJson<GrapevineParams>(recorded["grapevine"], "plant.json params.grapevine");
-  const auto rules = FromJson<agronomy::SpurPruningParams>(recorded["rules"], "plant.json params.rules");
-  const auto cane =
-      FromJson<agronomy::CanePruningParams>(recorded["cane_rules"], "plant.json params.cane_rules");
+  const auto rules = FromJson<agronomy::PruningRules>(recorded["rules"], "plant.json params.rules");
   EXPECT_EQ(ToJson(gp), ToJson(params()));
   EXPECT_EQ(gp.preset, GetParam());
-  EXPECT_EQ(DumpJson(PlantToJson(GrowGrapevine(gp, rules, plant.seed, cane))), DumpJson(PlantToJson(plant)));
+  EXPECT_EQ(DumpJson(PlantToJson(GrowGrapevine(gp, rules, plant.seed))), DumpJson(PlantToJson(plant)));
 }
 
 TEST_P(Vines, OrgansFormTheVineStructureWithWoodAges) {
@@ -237,7 +234,7 @@ TEST_P(Vines, RegionsHoldOneToThreeCanesFromTheBase) {
         if (k > 0) {
           EXPECT_GT(cane.attach_s, plant.organs[size_t(region.canes[k - 1])].attach_s);
         }
-        EXPECT_GE(int(NodesOf(plant, cane.id).size()), rules_.spur_nodes + 2);
+        EXPECT_GE(int(NodesOf(plant, cane.id).size()), rules_.spur.spur_nodes + 2);
       }
     }
   }
@@ -277,7 +274,7 @@ TEST_P(Vines, NodesFollowTheBotanicalRanges) {
         // The bud points away from the cane, not along it.
         EXPECT_LT(std::abs(n.bud_direction.dot(axis.TangentAt(n.attach_s))), 0.5);
         EXPECT_EQ(n.bud, agronomy::BudOrientationName(agronomy::ClassifyBud(
-                             n.bud_direction, axis.TangentAt(n.attach_s), cane_rules_.bud_vertical_deg)));
+                             n.bud_direction, axis.TangentAt(n.attach_s), rules_.cane.bud_vertical_deg)));
         ++buds[n.bud];
         // The first internode starts where the cane leaves its parent's wood.
         const double gap = n.attach_s - (m == 0 ? exit_s : nodes[m - 1]->attach_s);
@@ -342,8 +339,8 @@ TEST_P(Vines, DiametersTaperAndCanesFallOnBothSidesOfTheThreshold) {
       hi = std::max(hi, d);
       EXPECT_GE(d, p.cane_diameter_min - 1e-9);
       EXPECT_LE(d, p.cane_diameter_max + 1e-9);
-      EXPECT_GE(std::abs(d - rules_.thickness_threshold), p.threshold_clearance - 1e-9) << d;
-      (d < rules_.thickness_threshold ? thin : thick)++;
+      EXPECT_GE(std::abs(d - rules_.spur.thickness_threshold), p.threshold_clearance - 1e-9) << d;
+      (d < rules_.spur.thickness_threshold ? thin : thick)++;
     }
   }
   EXPECT_GE(thin, 0.2 * (thin + thick));
@@ -514,7 +511,7 @@ TEST_P(Vines, CutsLieOnTheirOrganAxesInsideTheirIntervals) {
     if (spur) {
       ASSERT_FALSE(plant.cuts.empty()) << "seed " << plant.seed;
     }
-    const auto graph = ToPlantGraph(plant, spur ? rules_.thickness_span : cane_rules_.thickness_span);
+    const auto graph = ToPlantGraph(plant, rules_.thickness_span);
     for (size_t i = 0; i < plant.cuts.size(); ++i) {
       const auto& cut = plant.cuts[i];
       EXPECT_EQ(cut.id, int(i));
@@ -550,10 +547,10 @@ TEST_P(Vines, CutsLieOnTheirOrganAxesInsideTheirIntervals) {
         case CutType::kReplacement: {
           EXPECT_NE(std::find(region.canes.begin(), region.canes.end(), cut.organ), region.canes.end());
           no_node_inside();
-          const bool thin = graph.organ(cut.organ).diameter < rules_.thickness_threshold;
+          const bool thin = graph.organ(cut.organ).diameter < rules_.spur.thickness_threshold;
           EXPECT_EQ(thin, cut.type == CutType::kBaseBud);
           // Above the kept count nodes.
-          const int keep = thin ? rules_.base_bud_nodes : rules_.spur_nodes;
+          const int keep = thin ? rules_.spur.base_bud_nodes : rules_.spur.spur_nodes;
           EXPECT_GT(cut.valid_s0, nodes[size_t(keep) - 1]->attach_s);
           EXPECT_LT(cut.valid_s1, nodes[size_t(keep)]->attach_s);
           break;
@@ -581,7 +578,7 @@ TEST_P(Vines, CutsLieOnTheirOrganAxesInsideTheirIntervals) {
     }
     // The truth is what the rules say on the true graph.
     const std::vector<agronomy::Cut> again =
-        spur ? agronomy::PruneSpurRegions(graph, rules_) : agronomy::PruneCanes(graph, cane_rules_);
+        spur ? agronomy::PruneSpurRegions(graph, rules_.spur) : agronomy::PruneCanes(graph, rules_.cane);
     ASSERT_EQ(agronomy::CutsToJson(again), agronomy::CutsToJson(plant.cuts)) << "seed " << plant.seed;
   }
   EXPECT_LE(without_cuts, kSeeds / 20);
@@ -705,7 +702,7 @@ TEST(GrapevineCrowded, CanesAreShortenedOrDroppedInsteadOfOverlapping) {
   p.cane_length_max = 1.4;
   p.cane_lean_max_deg = 60;
   p.cane_curvature = 2.0;
-  const agronomy::SpurPruningParams rules;
+  const agronomy::PruningRules rules;
   int dropped = 0, shortened = 0;
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     const PlantModel plant = GrowGrapevine(p, rules, seed);
@@ -715,10 +712,10 @@ TEST(GrapevineCrowded, CanesAreShortenedOrDroppedInsteadOfOverlapping) {
     for (const auto& o : plant.organs) {
       if (o.cls != SemanticClass::kCane) continue;
       shortened += Axis(o).length() < p.cane_length_min - 1e-9;
-      EXPECT_GE(int(NodesOf(plant, o.id).size()), rules.spur_nodes + 2);
+      EXPECT_GE(int(NodesOf(plant, o.id).size()), rules.spur.spur_nodes + 2);
     }
     EXPECT_EQ(
-        agronomy::CutsToJson(agronomy::PruneSpurRegions(ToPlantGraph(plant, rules.thickness_span), rules)),
+        agronomy::CutsToJson(agronomy::PruneSpurRegions(ToPlantGraph(plant, rules.thickness_span), rules.spur)),
         agronomy::CutsToJson(plant.cuts));
   }
   EXPECT_GT(dropped, 0);
@@ -804,8 +801,8 @@ TEST(GrapevineParams, OtherParametersStillGrowValidPlants) {
   p.cane_length_min = p.cane_length_max = 0.9;
   p.cane_lean_max_deg = 40;
   p.arm_probability = 0.0;
-  agronomy::SpurPruningParams rules;
-  rules.spur_nodes = 4;
+  agronomy::PruningRules rules;
+  rules.spur.spur_nodes = 4;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const PlantModel plant = GrowGrapevine(p, rules, seed);
     ASSERT_EQ(plant.regions.size(), 16u);

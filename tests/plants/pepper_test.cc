@@ -44,7 +44,7 @@ class PepperPresets : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PepperPresets, StructureGeometryAndCutsOver200Seeds) {
   const PepperParams pp = Preset(GetParam());
-  const agronomy::DeleafingParams rules;  // policy all: a cut on every petiole
+  const agronomy::PruningRules rules;  // deleafing policy all: a cut on every petiole
   int plants_with_fruit = 0, petioles_total = 0, dropped_total = 0;
   std::vector<double> phyllotaxy_steps;
   for (int seed = 0; seed < kSeeds; ++seed) {
@@ -205,12 +205,12 @@ TEST(Pepper, SameSeedSameJsonAndRoundTrip) {
 
 TEST(Pepper, PoliciesSelectFromTheRankedPetioles) {
   const PepperParams pp = Preset("greenhouse");
-  agronomy::DeleafingParams all, lowest3, below, fruit;
-  lowest3.policy = "lowest_k";
-  lowest3.k = 3;
-  below.policy = "below_height";
-  below.height = 0.15;
-  fruit.policy = "below_lowest_fruit";
+  agronomy::PruningRules all, lowest3, below, fruit;
+  lowest3.deleafing.policy = "lowest_k";
+  lowest3.deleafing.k = 3;
+  below.deleafing.policy = "below_height";
+  below.deleafing.height = 0.15;
+  fruit.deleafing.policy = "below_lowest_fruit";
   const PlantModel full = GrowPepper(pp, all, 5);
   const PlantModel three = GrowPepper(pp, lowest3, 5);
   ASSERT_EQ(three.cuts.size(), 3u);
@@ -226,7 +226,7 @@ TEST(Pepper, PoliciesSelectFromTheRankedPetioles) {
   const PlantModel by_fruit = GrowPepper(pp, fruit, 5);
   double lowest_fruit = std::numeric_limits<double>::infinity();
   for (const Organ& o : full.organs)
-    if (o.cls == SemanticClass::kFruit && 2 * o.radius >= fruit.min_fruit_diameter)
+    if (o.cls == SemanticClass::kFruit && 2 * o.radius >= fruit.deleafing.min_fruit_diameter)
       lowest_fruit = std::min(lowest_fruit, o.position.z());
   ASSERT_TRUE(std::isfinite(lowest_fruit)) << "seed 5 of greenhouse should bear fruit";
   ASSERT_FALSE(by_fruit.cuts.empty());

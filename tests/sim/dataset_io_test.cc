@@ -47,7 +47,7 @@ struct Fixture {
   plants::PlantModel plant;
   Neighbours neighbours;
   Dataset dataset;
-  agronomy::SpurPruningParams rules;
+  agronomy::PruningRules rules;
   fs::path dir;
   // What rendered it (with Rng(5)).
   Scene scene;
@@ -276,7 +276,7 @@ void ExpectSameCuts(const pipeline::PipelineResult& a, const pipeline::PipelineR
 
 // Ideal sensors: an ideal camera, the true labels, the true poses.
 struct IdealScan {
-  agronomy::SpurPruningParams rules;
+  agronomy::PruningRules rules;
   plants::PlantModel plant;
   Dataset dataset;
 };

@@ -29,7 +29,7 @@ CameraIntrinsics Camera() {
 // on the cordon (the generator grows spurs straight from the cordon).
 Scene VineScene() {
   const plants::PlantModel plant =
-      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 3);
+      plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::PruningRules{}, 3);
   Scene scene = AssembleScene(SceneParams{}, plant);
   int arms = 0;
   for (const plants::Organ& o : plant.organs) {

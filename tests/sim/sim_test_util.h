@@ -67,7 +67,7 @@ struct VineScan {
 
 inline VineScan GrownVineScan(const TrajectoryParams& trajectory = {}) {
   VineScan v;
-  v.plant = plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::SpurPruningParams{}, 1);
+  v.plant = plants::GrowGrapevine(plants::GrapevineParams{}, agronomy::PruningRules{}, 1);
   v.scene = AssembleScene(SceneParams{}, v.plant);
   std::vector<Vec3> targets;
   for (const auto& region : v.plant.regions) targets.push_back(region.anchor);

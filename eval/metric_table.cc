@@ -1,0 +1,153 @@
+#include "eval/metric_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pb::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Ratio(double num, double den, double if_empty) { return den > 0 ? num / den : if_empty; }
+
+std::string Mm(double v) { return FormatNumber(v) + " mm"; }
+double MaxGate(const EvalParams& p) { return *std::max_element(p.gates_mm.begin(), p.gates_mm.end()); }
+
+// With no proposals precision is 0 unless there was nothing to find.
+double Precision(const Tally& t, double gate_mm) {
+  return Ratio(t.Count(MatchesAtGate(gate_mm)), t.Count("pred_cuts"), t.Count("truth_cuts") == 0 ? 1.0 : 0.0);
+}
+double Recall(const Tally& t, double gate_mm) {
+  return Ratio(t.Count(MatchesAtGate(gate_mm)), t.Count("truth_cuts"), 1.0);
+}
+double F1(const Tally& t, double gate_mm) {
+  const double p = Precision(t, gate_mm), r = Recall(t, gate_mm);
+  return p + r > 0 ? 2 * p * r / (p + r) : 0.0;
+}
+
+bool HasLowestPetiole(const Tally& t) { return t.Count("lowest_truth") > 0; }
+
+const std::vector<MetricDef> kTable = {
+    {"truth_cuts", "count", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "number of ground-truth cuts"; },
+     [](const Tally& t, const EvalParams&, double) { return t.Count("truth_cuts"); }, nullptr, false, 0},
+    {"proposed_cuts", "count", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "number of proposed cuts"; },
+     [](const Tally& t, const EvalParams&, double) { return t.Count("pred_cuts"); }, nullptr, false, 0},
+    {"cut_precision", "1", Better::kHigher,
+     [](const EvalParams&, double g) {
+       return "matched proposed cuts / proposed cuts, one-to-one Hungarian matching gated at " + Mm(g);
+     },
+     [](const Tally& t, const EvalParams&, double g) { return Precision(t, g); }, nullptr, true, 4},
+    {"cut_recall", "1", Better::kHigher,
+     [](const EvalParams&, double g) { return "matched true cuts / true cuts at the " + Mm(g) + " gate"; },
+     [](const Tally& t, const EvalParams&, double g) { return Recall(t, g); }, nullptr, true, 4},
+    {"cut_f1", "1", Better::kHigher,
+     [](const EvalParams&, double g) { return "2 P R / (P + R) at the " + Mm(g) + " gate"; },
+     [](const Tally& t, const EvalParams&, double g) { return F1(t, g); }, nullptr, true, 4},
+    {"cut_precision_<G>mm", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string { return "cut_precision at each gate G of eval.gates_mm"; },
+     [](const Tally& t, const EvalParams&, double g) { return Precision(t, g); }},
+    {"cut_recall_<G>mm", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string { return "cut_recall at each gate G"; },
+     [](const Tally& t, const EvalParams&, double g) { return Recall(t, g); }},
+    {"cut_f1_<G>mm", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string { return "cut_f1 at each gate G"; },
+     [](const Tally& t, const EvalParams&, double g) { return F1(t, g); }},
+    {"cut_error_mm_median", "mm", Better::kLower,
+     [](const EvalParams& p, double) {
+       return "median distance (mm) between matched true and proposed cut points, gate " + Mm(MaxGate(p));
+     },
+     [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("error_mm"), 0.5); }, nullptr,
+     true, 3},
+    {"cut_error_mm_p95", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string { return "95th percentile of that distance (mm)"; },
+     [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("error_mm"), 0.95); }, nullptr,
+     true},
+    {"cut_error_along_mm_median", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "median error component along the true branch axis (mm)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("along_mm"), 0.5); }},
+    {"cut_error_perp_mm_median", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "median error component perpendicular to the branch axis (mm)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("perpendicular_mm"), 0.5); }},
+    {"cut_type_accuracy", "1", Better::kHigher,
+     [](const EvalParams&, double g) { return "share of pairs matched at " + Mm(g) + " whose cut types agree"; },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("type_correct"), t.Count("headline_matches"), kNaN);
+     },
+     nullptr, true, 4},
+    {"cut_in_interval_rate", "1", Better::kHigher,
+     [](const EvalParams& p, double g) {
+       return "share of pairs matched at " + Mm(g) +
+              " whose proposed point lies on the true organ inside its valid interval (within " +
+              Mm(p.interval_tolerance_mm) + " of the surface)";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("in_interval"), t.Count("headline_matches"), kNaN);
+     },
+     nullptr, true},
+    {"lowest_cut_found_rate", "1", Better::kHigher,
+     [](const EvalParams&, double g) {
+       return "pepper: share of episodes whose true lowest-petiole cut is matched by a proposed cut at " + Mm(g);
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("lowest_found"), t.Count("lowest_truth"), kNaN);
+     },
+     &HasLowestPetiole},
+    {"lowest_cut_identified_rate", "1", Better::kHigher,
+     [](const EvalParams&, double g) {
+       return "pepper: share of episodes whose proposed lowest-petiole cut lies within " + Mm(g) +
+              " of the true one";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("lowest_identified"), t.Count("lowest_truth"), kNaN);
+     },
+     &HasLowestPetiole},
+    {"lowest_cut_error_mm_median", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "pepper: median distance (mm) from the proposed to the true lowest-petiole cut, where both exist";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("lowest_error_mm"), 0.5); },
+     &HasLowestPetiole},
+};
+
+}  // namespace
+
+bool MetricDef::per_gate() const { return name.find("<G>") != std::string::npos; }
+
+int MetricDef::digits() const { return unit == "count" ? 0 : unit == "mm" ? 2 : 3; }
+
+const std::vector<MetricDef>& MetricTable() { return kTable; }
+
+const MetricDef* FindMetric(const std::string& name) {
+  for (const MetricDef& def : kTable) {
+    if (!def.per_gate()) {
+      if (def.name == name) return &def;
+      continue;
+    }
+    // "cut_f1_<G>mm" matches "cut_f1_" + a number + "mm".
+    const size_t at = def.name.find("<G>");
+    const std::string head = def.name.substr(0, at), tail = def.name.substr(at + 3);
+    if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
+        name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
+      continue;
+    const std::string gate = name.substr(head.size(), name.size() - head.size() - tail.size());
+    char* end = nullptr;
+    const double g = std::strtod(gate.c_str(), &end);
+    if (end == gate.c_str() + gate.size() && std::isfinite(g) && g > 0) return &def;
+  }
+  return nullptr;
+}
+
+std::vector<std::pair<std::string, std::string>> MetricDefinitions(const EvalParams& params) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const MetricDef& def : kTable) out.emplace_back(def.name, def.definition(params, params.headline_gate_mm));
+  return out;
+}
+
+}  // namespace pb::eval

@@ -1,0 +1,65 @@
+#include "pipeline/crop_paths.h"
+
+#include "core/error.h"
+
+namespace pb::pipeline {
+namespace {
+
+using agronomy::RuleSet;
+
+// Organs, graph and cuts of a vine; the training form picks spur or cane rules.
+void RunGrapevine(const PipelineParams& params, const agronomy::PruningRules& rules, PipelineResult* r) {
+  {
+    ScopedStageTimer t(r->timings_s, "cluster");
+    r->instances = ClusterInstances(r->cloud, params.cluster);
+  }
+  {
+    ScopedStageTimer t(r->timings_s, "graph");
+    r->graph = BuildOrganGraph(r->instances, params.graph, rules.thickness_span);
+  }
+  ScopedStageTimer t(r->timings_s, "rules");
+  const bool cane = TrainingOf(r->cloud, params) == "cane_pruned";
+  // Gentle pruning works on the two sides of the head, as the truth does.
+  if (cane) r->graph.regions = agronomy::CaneSides(r->graph);
+  const RuleSet set = cane ? RuleSet::kCane : RuleSet::kSpur;
+  r->cuts = agronomy::Prune(r->graph, rules, set);
+  r->rules = std::string(agronomy::RuleSetName(set));
+}
+
+// Stems, petioles and fruits of a pepper; deleafing rules.
+void RunPepper(const PipelineParams& params, const agronomy::PruningRules& rules, PipelineResult* r) {
+  {
+    ScopedStageTimer t(r->timings_s, "pepper");
+    PepperGraph pepper = BuildPepperGraph(r->cloud, params.cluster, params.pepper);
+    r->graph = std::move(pepper.graph);
+    r->instances = std::move(pepper.instances);
+  }
+  ScopedStageTimer t(r->timings_s, "rules");
+  r->cuts = agronomy::Prune(r->graph, rules, RuleSet::kDeleafing);
+  r->rules = std::string(agronomy::RuleSetName(RuleSet::kDeleafing));
+}
+
+}  // namespace
+
+const std::vector<CropPath>& CropPaths() {
+  using C = SemanticClass;
+  static const std::vector<CropPath> paths = {
+      {"grapevine", {C::kTrunk, C::kCordon, C::kArm, C::kSpur, C::kCane, C::kNode}, &RunGrapevine},
+      {"pepper", {C::kStem, C::kPetiole, C::kLeaf, C::kFruit}, &RunPepper},
+  };
+  return paths;
+}
+
+const CropPath& CropPathNamed(const std::string& name) {
+  for (const CropPath& p : CropPaths())
+    if (p.name == name) return p;
+  throw InputError("pipeline.crop = '" + name + "': no such crop path");
+}
+
+std::vector<std::string> CropChoices() {
+  std::vector<std::string> names{"auto"};
+  for (const CropPath& p : CropPaths()) names.push_back(p.name);
+  return names;
+}
+
+}  // namespace pb::pipeline
