@@ -1,5 +1,5 @@
 add_library(prunebench_core
-  camera.cc classes.cc config.cc error.cc file_io.cc geometry.cc polyline.cc
+  camera.cc classes.cc config.cc error.cc file_io.cc geometry.cc json_fields.cc polyline.cc
   rng.cc semantic_cloud.cc)
 add_library(prunebench::core ALIAS prunebench_core)
 target_include_directories(prunebench_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -27,7 +27,7 @@ Json OrgansJson(const pipeline::PipelineResult& result) {
     e["parent"] = o.parent;
     e["attach_s"] = o.attach_s;
     if (o.axis.points().empty()) {
-      e["position"] = agronomy::Vec3ToJson(o.position);
+      e["position"] = Vec3ToJson(o.position);
       if (o.diameter > 0) e["diameter"] = o.diameter;  // fruits
     } else {
       Json skeleton = Json::array();
@@ -46,7 +46,7 @@ Json OrgansJson(const pipeline::PipelineResult& result) {
     regions.push_back({{"id", r.id},
                        {"base_organ", r.base_organ},
                        {"canes", r.canes},
-                       {"anchor", agronomy::Vec3ToJson(r.anchor)}});
+                       {"anchor", Vec3ToJson(r.anchor)}});
   j["pruning_regions"] = regions;
   Json instances = Json::array();
   for (const auto& in : result.instances)

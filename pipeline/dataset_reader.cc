@@ -9,7 +9,7 @@
 #include "core/file_io.h"
 #include "core/image_io.h"
 #include "core/tum.h"
-#include "plants/agronomy/plant_graph.h"
+#include "core/json_fields.h"
 
 namespace pb::pipeline {
 namespace {
@@ -56,18 +56,18 @@ CameraIntrinsics ReadCameraJson(const fs::path& file, double* depth_scale) {
   const std::string where = file.string();
   if (!j.is_object()) throw InputError(where + ": expected a JSON object with the camera fields");
   CameraIntrinsics k;
-  const int64_t width = agronomy::JsonInt(j, "width", where);
-  const int64_t height = agronomy::JsonInt(j, "height", where);
+  const int64_t width = JsonInt(j, "width", where);
+  const int64_t height = JsonInt(j, "height", where);
   // Clamped only so that the int holds it; Validate reports the range.
   k.width = int(std::clamp<int64_t>(width, -1, 1 << 20));
   k.height = int(std::clamp<int64_t>(height, -1, 1 << 20));
-  k.fx = agronomy::JsonNumber(j, "fx", where);
-  k.fy = agronomy::JsonNumber(j, "fy", where);
-  k.cx = agronomy::JsonNumber(j, "cx", where);
-  k.cy = agronomy::JsonNumber(j, "cy", where);
-  const double scale = agronomy::JsonNumber(j, "depth_scale", where);
-  k.min_depth = agronomy::JsonNumber(j, "min_depth", where);
-  k.max_depth = agronomy::JsonNumber(j, "max_depth", where);
+  k.fx = JsonNumber(j, "fx", where);
+  k.fy = JsonNumber(j, "fy", where);
+  k.cx = JsonNumber(j, "cx", where);
+  k.cy = JsonNumber(j, "cy", where);
+  const double scale = JsonNumber(j, "depth_scale", where);
+  k.min_depth = JsonNumber(j, "min_depth", where);
+  k.max_depth = JsonNumber(j, "max_depth", where);
   k.Validate(where);
   if (!(scale > 0.0)) {
     std::ostringstream os;

@@ -12,13 +12,6 @@
 namespace pb::plants {
 namespace {
 
-using agronomy::JsonField;
-using agronomy::JsonInt;
-using agronomy::JsonNumber;
-using agronomy::JsonString;
-using agronomy::JsonVec3;
-using agronomy::Vec3ToJson;
-
 constexpr const char* kSchema = "prunebench.plant/1";
 
 bool IsTubular(const Organ& o) { return !o.skeleton.empty(); }
@@ -106,7 +99,7 @@ Pot PotFromJson(const Json& j, const std::string& where) {
 }
 
 bool OptionalBool(const Json& j, const char* key, const std::string& where) {
-  return j.contains(key) && agronomy::JsonBool(j, key, where);
+  return j.contains(key) && JsonBool(j, key, where);
 }
 
 Organ OrganFromJson(const Json& j, const std::string& where) {

@@ -27,8 +27,6 @@ std::string CutTypeList() {
   return list;
 }
 
-std::string Prefix(const std::string& where) { return where.empty() ? "" : where + ": "; }
-
 }  // namespace
 
 const GraphOrgan& PlantGraph::organ(int id) const {
@@ -74,53 +72,6 @@ std::optional<CutType> CutTypeFromName(std::string_view name) {
   return std::nullopt;
 }
 
-const Json& JsonField(const Json& j, const char* key, const std::string& where) {
-  if (!j.is_object()) throw InputError(Prefix(where) + "expected an object with field '" + key + "'");
-  const auto it = j.find(key);
-  if (it == j.end()) throw InputError(Prefix(where) + "missing field '" + key + "'");
-  return *it;
-}
-
-double JsonNumber(const Json& j, const char* key, const std::string& where) {
-  const Json& v = JsonField(j, key, where);
-  if (!v.is_number() || !std::isfinite(v.get<double>()))
-    throw InputError(Prefix(where) + "field '" + key + "' must be a finite number, got " + v.dump());
-  return v.get<double>();
-}
-
-int64_t JsonInt(const Json& j, const char* key, const std::string& where) {
-  const Json& v = JsonField(j, key, where);
-  if (!v.is_number_integer())
-    throw InputError(Prefix(where) + "field '" + key + "' must be an integer, got " + v.dump());
-  return v.get<int64_t>();
-}
-
-std::string JsonString(const Json& j, const char* key, const std::string& where) {
-  const Json& v = JsonField(j, key, where);
-  if (!v.is_string())
-    throw InputError(Prefix(where) + "field '" + key + "' must be a string, got " + v.dump());
-  return v.get<std::string>();
-}
-
-bool JsonBool(const Json& j, const char* key, const std::string& where) {
-  const Json& v = JsonField(j, key, where);
-  if (!v.is_boolean())
-    throw InputError(Prefix(where) + "field '" + key + "' must be true or false, got " + v.dump());
-  return v.get<bool>();
-}
-
-Vec3 JsonVec3(const Json& j, const char* key, const std::string& where) {
-  const Json& v = JsonField(j, key, where);
-  bool ok = v.is_array() && v.size() == 3;
-  for (size_t i = 0; ok && i < 3; ++i) ok = v[i].is_number() && std::isfinite(v[i].get<double>());
-  if (!ok)
-    throw InputError(Prefix(where) + "field '" + key + "' must be [x, y, z] (3 finite numbers), got " +
-                     v.dump());
-  return Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-}
-
-Json Vec3ToJson(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
-
 Json CutToJson(const Cut& cut) {
   Json j = Json::object();
   j["id"] = cut.id;
@@ -142,13 +93,13 @@ Json CutToJson(const Cut& cut) {
 }
 
 Cut CutFromJson(const Json& j, const std::string& where) {
-  if (!j.is_object()) throw InputError(Prefix(where) + "expected a cut object, got " + j.dump());
+  if (!j.is_object()) throw InputError(WherePrefix(where) + "expected a cut object, got " + j.dump());
   Cut cut;
   cut.id = int(JsonInt(j, "id", where));
   const std::string type = JsonString(j, "type", where);
   const auto parsed = CutTypeFromName(type);
   if (!parsed)
-    throw InputError(Prefix(where) + "field 'type' = '" + type +
+    throw InputError(WherePrefix(where) + "field 'type' = '" + type +
                      "': unknown cut type, expected one of: " + CutTypeList());
   cut.type = *parsed;
   cut.organ = int(JsonInt(j, "organ", where));
@@ -157,7 +108,7 @@ Cut CutFromJson(const Json& j, const std::string& where) {
   cut.axis = JsonVec3(j, "axis", where);
   cut.diameter = JsonNumber(j, "diameter", where);
   if (cut.diameter < 0)
-    throw InputError(Prefix(where) + "field 'diameter' must not be negative, got " +
+    throw InputError(WherePrefix(where) + "field 'diameter' must not be negative, got " +
                      JsonField(j, "diameter", where).dump());
   cut.s = JsonNumber(j, "s", where);
   const Json& valid = JsonField(j, "valid_s", where);
@@ -165,7 +116,7 @@ Cut CutFromJson(const Json& j, const std::string& where) {
                        valid[1].is_number() && std::isfinite(valid[0].get<double>()) &&
                        std::isfinite(valid[1].get<double>());
   if (!pair_ok || valid[0].get<double>() > valid[1].get<double>())
-    throw InputError(Prefix(where) + "field 'valid_s' must be [s0, s1] with s0 <= s1, got " + valid.dump());
+    throw InputError(WherePrefix(where) + "field 'valid_s' must be [s0, s1] with s0 <= s1, got " + valid.dump());
   cut.valid_s0 = valid[0].get<double>();
   cut.valid_s1 = valid[1].get<double>();
   cut.rule = JsonString(j, "rule", where);
@@ -181,11 +132,11 @@ Json CutsToJson(const std::vector<Cut>& cuts) {
 }
 
 std::vector<Cut> CutsFromJson(const Json& array, const std::string& where) {
-  if (!array.is_array()) throw InputError(Prefix(where) + "expected an array of cuts");
+  if (!array.is_array()) throw InputError(WherePrefix(where) + "expected an array of cuts");
   std::vector<Cut> cuts;
   cuts.reserve(array.size());
   for (size_t i = 0; i < array.size(); ++i)
-    cuts.push_back(CutFromJson(array[i], Prefix(where) + "cut " + std::to_string(i)));
+    cuts.push_back(CutFromJson(array[i], WherePrefix(where) + "cut " + std::to_string(i)));
   return cuts;
 }
 

@@ -11,6 +11,7 @@
 
 #include "core/classes.h"
 #include "core/file_io.h"
+#include "core/json_fields.h"
 #include "core/geometry.h"
 #include "core/polyline.h"
 
@@ -92,15 +93,5 @@ Cut CutFromJson(const Json& j, const std::string& where);
 Json CutsToJson(const std::vector<Cut>& cuts);
 std::vector<Cut> CutsFromJson(const Json& array, const std::string& where);
 
-// Strict field readers shared by the plant.json and cuts.json parsers. Each
-// throws InputError "<where>: missing field 'key'" or "<where>: field 'key'
-// must be ..." so that a malformed file is reported with the field it lacks.
-const Json& JsonField(const Json& j, const char* key, const std::string& where);
-double JsonNumber(const Json& j, const char* key, const std::string& where);  // finite
-int64_t JsonInt(const Json& j, const char* key, const std::string& where);
-std::string JsonString(const Json& j, const char* key, const std::string& where);
-bool JsonBool(const Json& j, const char* key, const std::string& where);
-Vec3 JsonVec3(const Json& j, const char* key, const std::string& where);
-Json Vec3ToJson(const Vec3& v);
 
 }  // namespace pb::agronomy
