@@ -1,11 +1,11 @@
 # The pipeline links only core and the agronomy rules: it never sees truth.
 # No PCL: every neighbour query here has a fixed radius on a voxelised cloud,
 # which a hashed grid (neighbors.h) answers faster than a kd-tree, and the
-# thin-branch geometry (skeleton.h, circle_fit.h) is our own for the reasons
+# thin-branch geometry (tube_fit.h, circle_fit.h) is our own for the reasons
 # given there.
 add_library(prunebench_pipeline
-  backproject.cc circle_fit.cc clustering.cc neighbors.cc organ_graph.cc petioles.cc pipeline.cc
-  skeleton.cc voxel_fusion.cc)
+  axis_frames.cc backproject.cc branch_tracing.cc circle_fit.cc clustering.cc crossings.cc
+  neighbors.cc organ_graph.cc petioles.cc pipeline.cc tube_fit.cc voxel_fusion.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).

@@ -7,8 +7,10 @@
 #include <map>
 
 #include "core/stats.h"
+#include "pipeline/branch_tracing.h"
+#include "pipeline/crossings.h"
 #include "pipeline/neighbors.h"
-#include "pipeline/skeleton.h"
+#include "pipeline/tube_fit.h"
 
 namespace pb::pipeline {
 namespace {

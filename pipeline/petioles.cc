@@ -13,8 +13,9 @@
 #include <Eigen/Dense>
 
 #include "core/stats.h"
+#include "pipeline/branch_tracing.h"
 #include "pipeline/neighbors.h"
-#include "pipeline/skeleton.h"
+#include "pipeline/tube_fit.h"
 
 namespace pb::pipeline {
 namespace {

@@ -1,4 +1,5 @@
-#include "pipeline/skeleton.h"
+#include "pipeline/branch_tracing.h"
+#include "pipeline/tube_fit.h"
 
 #include <cmath>
 
