@@ -282,174 +282,215 @@ double InTubeDistance(const GraphOrgan& base, const std::vector<Vec3f>& orphan_p
   return far <= 1.5 * r + 0.002 ? far / r : -1;
 }
 
-}  // namespace
-
-PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphParams& params,
-                           double thickness_span) {
-  // The store holds each woody instance's points, then (canes) node points.
+// Every woody instance's points, then (canes) its node points, in instance
+// order; `first` of an instance id is the store index of its first point.
+PointStore MakeStore(const std::vector<Instance>& instances, std::vector<uint32_t>* first) {
   PointStore store;
-  std::vector<uint32_t> offset(instances.size(), 0);
+  first->assign(instances.size(), 0);
   for (const Instance& inst : instances) {
-    offset[inst.id] = uint32_t(store.points.size());
+    (*first)[inst.id] = uint32_t(store.points.size());
     if (!IsWood(inst.cls)) continue;
     store.points.insert(store.points.end(), inst.points.begin(), inst.points.end());
     store.points.insert(store.points.end(), inst.node_points.begin(), inst.node_points.end());
   }
   store.organ.assign(store.points.size(), -1);
-  const PointGrid grid(store.points, params.attach_distance);
-  store.cell_labelled.assign(grid.num_cells(), 0);
+  return store;
+}
 
-  std::vector<Draft> drafts;
-  std::vector<SemanticClass> draft_cls;  // class of each draft, for the contact queries
-  const auto contact_of = [&](const std::vector<uint32_t>& pts, SemanticClass cls) {
-    return BestContact(store, grid, pts, cls, draft_cls, params);
-  };
-  std::vector<std::vector<int>> drafts_of_instance(instances.size());
-  const int end_zone = std::max(1, int(std::round(0.015 / params.slice_length)));
-
-  for (SemanticClass cls : kWoodOrder) {
-    const size_t class_begin = drafts.size();
-    for (const Instance& inst : instances) {
-      if (inst.cls != cls) continue;
-      std::vector<Vec3f> wood = inst.points;
-      wood.insert(wood.end(), inst.node_points.begin(), inst.node_points.end());
-      if (wood.empty()) continue;
-      const uint32_t off = offset[inst.id];
-      std::vector<uint32_t> all(wood.size());
-      for (size_t k = 0; k < wood.size(); ++k) all[k] = off + uint32_t(k);
-
-      // The root end is where the instance touches its parent.
-      const Contact contact = contact_of(all, cls);
-      std::vector<uint32_t> sources;
-      for (uint32_t g : contact.points) sources.push_back(g - off);
-      std::vector<WoodBranch> branches =
-          TraceBranches(wood, sources, params.slice_length, params.branch_min_length);
-      // Canes cross and touch; the root zone (canes leaving the parent
-      // together) is two thirds of the shortest branch worth an organ.
-      if (cls == SemanticClass::kCane)
-        branches = PairCrossings(wood, branches, params.slice_length,
-                                 2 * params.branch_min_length / 3);
-
-      for (size_t b = 0; b < branches.size(); ++b) {
-        WoodBranch& br = branches[b];
-        Draft d;
-        d.organ.cls = cls;
-        d.organ.parent = b == 0 ? contact.organ : -1;
-        if (b > 0 && cls == SemanticClass::kCane && br.from_root) {
-          d.organ.parent = contact.organ;  // another cane leaving the same parent
-        } else if (b > 0 && cls == SemanticClass::kCane) {
-          // A cane away from the root: its base is the end touching a parent.
-          const int nseg = std::max(int(br.rough_axis.points().size()) - 1, 1);
-          std::vector<uint32_t> head, tail;
-          for (size_t k = 0; k < br.points.size(); ++k) {
-            if (br.hints[k] < end_zone) head.push_back(off + br.points[k]);
-            if (br.hints[k] >= nseg - end_zone) tail.push_back(off + br.points[k]);
-          }
-          const Contact at_head = contact_of(head, cls), at_tail = contact_of(tail, cls);
-          const bool tail_base =
-              at_tail.points.size() > at_head.points.size() ||
-              (at_head.organ < 0 && at_tail.organ < 0 &&
-               br.rough_axis.points().back().z() < br.rough_axis.points().front().z());
-          if (tail_base) Reverse(&br);
-          d.organ.parent = tail_base ? at_tail.organ : at_head.organ;
-        } else if (b > 0) {
-          std::vector<uint32_t> mine;
-          for (uint32_t k : br.points) mine.push_back(off + k);
-          const Contact own = contact_of(mine, cls);
-          d.organ.parent = own.organ >= 0 ? own.organ : contact.organ;
-        }
-        // Canes are fitted on cane points only: node swellings would
-        // inflate the radius.
-        for (size_t k = 0; k < br.points.size(); ++k) {
-          d.store_points.push_back(off + br.points[k]);
-          if (br.points[k] < inst.points.size()) {
-            d.fit_points.push_back(wood[br.points[k]]);
-            d.fit_hints.push_back(br.hints[k]);
-          }
-        }
-        if (d.fit_points.size() < 10) {
-          d.fit_points.clear();
-          d.fit_hints = br.hints;
-          for (uint32_t k : br.points) d.fit_points.push_back(wood[k]);
-        }
-        d.rough_axis = br.rough_axis;
-        if (d.organ.parent >= 0)
-          d.touching = TouchingPoints(store, grid, d.store_points, d.organ.parent, params);
-        FitDraft(&d, drafts, params, thickness_span);
-        if (d.organ.axis.empty()) continue;
-        d.organ.id = int(drafts.size());
-        for (uint32_t g : d.store_points) store.Label(grid, g, d.organ.id);
-        drafts_of_instance[inst.id].push_back(d.organ.id);
-        draft_cls.push_back(cls);
-        drafts.push_back(std::move(d));
-      }
-    }
-
-    // Orphans of this class lying within the tube of a parented organ (or of
-    // its continuation) are pieces of it, split off by something in front.
-    if (cls == SemanticClass::kTrunk) continue;
-    for (bool merged = true; merged;) {
-      // The best fitting (orphan, organ) pair first; repeat, as a merged
-      // organ may reach the next piece.
-      merged = false;
-      int best_o = -1, best_k = -1;
-      double best_fit = std::numeric_limits<double>::infinity();
-      for (size_t o = class_begin; o < drafts.size(); ++o) {
-        if (drafts[o].organ.parent >= 0 || drafts[o].alias >= 0) continue;
-        for (size_t k = class_begin; k < drafts.size(); ++k) {
-          if (k == o || drafts[k].organ.parent < 0 || drafts[k].alias >= 0) continue;
-          const double fit = InTubeDistance(drafts[k].organ, drafts[o].fit_points);
-          if (fit >= 0 && fit < best_fit) {
-            best_fit = fit;
-            best_o = int(o);
-            best_k = int(k);
-          }
-        }
-      }
-      if (best_o < 0) break;
-      Draft& keep = drafts[best_k];
-      Draft& gone = drafts[best_o];
-      // Refit on both point sets, starting from the parented organ's axis
-      // followed by the orphan's, its nearer end first.
-      std::vector<Vec3> axis = keep.fit_axis.points();
-      std::vector<Vec3> more = gone.fit_axis.points();
-      if ((more.back() - axis.back()).norm() < (more.front() - axis.back()).norm())
-        std::reverse(more.begin(), more.end());
-      const Vec3 t = keep.fit_axis.TangentAt(keep.fit_axis.length());
-      for (const Vec3& p : more)
-        if ((p - axis.back()).dot(t) > 1e-3) axis.push_back(p);
-      keep.rough_axis = Polyline(axis);
-      keep.fit_points.insert(keep.fit_points.end(), gone.fit_points.begin(), gone.fit_points.end());
-      keep.fit_hints.assign(keep.fit_points.size(), -1);
-      keep.store_points.insert(keep.store_points.end(), gone.store_points.begin(),
-                               gone.store_points.end());
-      keep.touching = TouchingPoints(store, grid, keep.store_points, keep.organ.parent, params);
-      FitDraft(&keep, drafts, params, thickness_span);
-      for (uint32_t g : gone.store_points) store.Label(grid, g, best_k);
-      gone.alias = best_k;
-      merged = true;
-    }
+// The organ graph under construction: the point store with its grid and
+// the drafts built so far (organ id = draft index).
+struct GraphBuild {
+  GraphBuild(const std::vector<Instance>& instances, const GraphParams& params,
+             double thickness_span)
+      : params(params),
+        thickness_span(thickness_span),
+        store(MakeStore(instances, &offset)),
+        grid(store.points, params.attach_distance),
+        drafts_of_instance(instances.size()) {
+    store.cell_labelled.assign(grid.num_cells(), 0);
   }
 
-  // Live organs get consecutive ids; merged ones map to their survivor.
-  std::vector<int> new_id(drafts.size(), -1);
-  const auto live = [&](int id) {
-    while (id >= 0 && drafts[id].alias >= 0) id = drafts[id].alias;
-    return id;
-  };
+  Contact ContactOf(const std::vector<uint32_t>& pts, SemanticClass cls) const {
+    return BestContact(store, grid, pts, cls, draft_cls, params);
+  }
+
+  const GraphParams& params;
+  const double thickness_span;
+  std::vector<uint32_t> offset;  // per instance id: store index of its first point
+  PointStore store;
+  const PointGrid grid;  // over store.points
+  std::vector<Draft> drafts;
+  std::vector<SemanticClass> draft_cls;  // class of each draft, for the contact queries
+  std::vector<std::vector<int>> drafts_of_instance;
+};
+
+// The parent of branch `b` of an instance of class `cls` whose root touches
+// `contact` (points at store offset `off`); a cane met at a crossing is
+// turned to start at its end touching a parent.
+int BranchParent(const GraphBuild& g, size_t b, SemanticClass cls, const Contact& contact,
+                 uint32_t off, WoodBranch* br) {
+  if (b == 0) return contact.organ;
+  if (cls == SemanticClass::kCane && br->from_root)
+    return contact.organ;  // another cane leaving the same parent
+  if (cls == SemanticClass::kCane) {
+    // A cane away from the root: its base is the end touching a parent.
+    const int end_zone = std::max(1, int(std::round(0.015 / g.params.slice_length)));
+    const int nseg = std::max(int(br->rough_axis.points().size()) - 1, 1);
+    std::vector<uint32_t> head, tail;
+    for (size_t k = 0; k < br->points.size(); ++k) {
+      if (br->hints[k] < end_zone) head.push_back(off + br->points[k]);
+      if (br->hints[k] >= nseg - end_zone) tail.push_back(off + br->points[k]);
+    }
+    const Contact at_head = g.ContactOf(head, cls), at_tail = g.ContactOf(tail, cls);
+    const bool tail_base =
+        at_tail.points.size() > at_head.points.size() ||
+        (at_head.organ < 0 && at_tail.organ < 0 &&
+         br->rough_axis.points().back().z() < br->rough_axis.points().front().z());
+    if (tail_base) Reverse(br);
+    return tail_base ? at_tail.organ : at_head.organ;
+  }
+  std::vector<uint32_t> mine;
+  for (uint32_t k : br->points) mine.push_back(off + k);
+  const Contact own = g.ContactOf(mine, cls);
+  return own.organ >= 0 ? own.organ : contact.organ;
+}
+
+// The draft's points: all of the branch for the contact queries; canes are
+// fitted on cane points only, as node swellings would inflate the radius.
+void SetDraftPoints(const Instance& inst, const std::vector<Vec3f>& wood, uint32_t off,
+                    const WoodBranch& br, Draft* d) {
+  for (size_t k = 0; k < br.points.size(); ++k) {
+    d->store_points.push_back(off + br.points[k]);
+    if (br.points[k] < inst.points.size()) {
+      d->fit_points.push_back(wood[br.points[k]]);
+      d->fit_hints.push_back(br.hints[k]);
+    }
+  }
+  if (d->fit_points.size() < 10) {
+    d->fit_points.clear();
+    d->fit_hints = br.hints;
+    for (uint32_t k : br.points) d->fit_points.push_back(wood[k]);
+  }
+}
+
+// One organ per branch of the instance (its points traced from where it
+// touches its parent), each fitted and its points labelled.
+void AddInstanceOrgans(const Instance& inst, GraphBuild* g) {
+  const SemanticClass cls = inst.cls;
+  const GraphParams& params = g->params;
+  std::vector<Vec3f> wood = inst.points;
+  wood.insert(wood.end(), inst.node_points.begin(), inst.node_points.end());
+  if (wood.empty()) return;
+  const uint32_t off = g->offset[inst.id];
+  std::vector<uint32_t> all(wood.size());
+  for (size_t k = 0; k < wood.size(); ++k) all[k] = off + uint32_t(k);
+
+  // The root end is where the instance touches its parent.
+  const Contact contact = g->ContactOf(all, cls);
+  std::vector<uint32_t> sources;
+  for (uint32_t p : contact.points) sources.push_back(p - off);
+  std::vector<WoodBranch> branches =
+      TraceBranches(wood, sources, params.slice_length, params.branch_min_length);
+  // Canes cross and touch; the root zone (canes leaving the parent
+  // together) is two thirds of the shortest branch worth an organ.
+  if (cls == SemanticClass::kCane)
+    branches = PairCrossings(wood, branches, params.slice_length,
+                             2 * params.branch_min_length / 3);
+
+  for (size_t b = 0; b < branches.size(); ++b) {
+    WoodBranch& br = branches[b];
+    Draft d;
+    d.organ.cls = cls;
+    d.organ.parent = BranchParent(*g, b, cls, contact, off, &br);
+    SetDraftPoints(inst, wood, off, br, &d);
+    d.rough_axis = br.rough_axis;
+    if (d.organ.parent >= 0)
+      d.touching = TouchingPoints(g->store, g->grid, d.store_points, d.organ.parent, params);
+    FitDraft(&d, g->drafts, params, g->thickness_span);
+    if (d.organ.axis.empty()) continue;
+    d.organ.id = int(g->drafts.size());
+    for (uint32_t p : d.store_points) g->store.Label(g->grid, p, d.organ.id);
+    g->drafts_of_instance[inst.id].push_back(d.organ.id);
+    g->draft_cls.push_back(cls);
+    g->drafts.push_back(std::move(d));
+  }
+}
+
+// Orphans among the drafts from `class_begin` on lying within the tube of a
+// parented organ (or of its continuation) are pieces of it, split off by
+// something in front: merged into it, the best fitting (orphan, organ) pair
+// first; repeated, as a merged organ may reach the next piece.
+void MergeOrphans(size_t class_begin, GraphBuild* g) {
+  std::vector<Draft>& drafts = g->drafts;
+  while (true) {
+    int best_o = -1, best_k = -1;
+    double best_fit = std::numeric_limits<double>::infinity();
+    for (size_t o = class_begin; o < drafts.size(); ++o) {
+      if (drafts[o].organ.parent >= 0 || drafts[o].alias >= 0) continue;
+      for (size_t k = class_begin; k < drafts.size(); ++k) {
+        if (k == o || drafts[k].organ.parent < 0 || drafts[k].alias >= 0) continue;
+        const double fit = InTubeDistance(drafts[k].organ, drafts[o].fit_points);
+        if (fit >= 0 && fit < best_fit) {
+          best_fit = fit;
+          best_o = int(o);
+          best_k = int(k);
+        }
+      }
+    }
+    if (best_o < 0) return;
+    Draft& keep = drafts[best_k];
+    Draft& gone = drafts[best_o];
+    // Refit on both point sets, starting from the parented organ's axis
+    // followed by the orphan's, its nearer end first.
+    std::vector<Vec3> axis = keep.fit_axis.points();
+    std::vector<Vec3> more = gone.fit_axis.points();
+    if ((more.back() - axis.back()).norm() < (more.front() - axis.back()).norm())
+      std::reverse(more.begin(), more.end());
+    const Vec3 t = keep.fit_axis.TangentAt(keep.fit_axis.length());
+    for (const Vec3& p : more)
+      if ((p - axis.back()).dot(t) > 1e-3) axis.push_back(p);
+    keep.rough_axis = Polyline(axis);
+    keep.fit_points.insert(keep.fit_points.end(), gone.fit_points.begin(), gone.fit_points.end());
+    keep.fit_hints.assign(keep.fit_points.size(), -1);
+    keep.store_points.insert(keep.store_points.end(), gone.store_points.begin(),
+                             gone.store_points.end());
+    keep.touching = TouchingPoints(g->store, g->grid, keep.store_points, keep.organ.parent,
+                                   g->params);
+    FitDraft(&keep, drafts, g->params, g->thickness_span);
+    for (uint32_t p : gone.store_points) g->store.Label(g->grid, p, best_k);
+    gone.alias = best_k;
+  }
+}
+
+// The draft a merged draft `id` lives on in.
+int Survivor(const std::vector<Draft>& drafts, int id) {
+  while (id >= 0 && drafts[id].alias >= 0) id = drafts[id].alias;
+  return id;
+}
+
+// Live organs get consecutive ids; merged ones map to their survivor
+// (*new_id: per draft, its organ id, -1 for merged drafts).
+PlantGraph LiveOrgans(const std::vector<Draft>& drafts, std::vector<int>* new_id) {
+  new_id->assign(drafts.size(), -1);
   PlantGraph graph;
   std::vector<GraphOrgan>& organs = graph.organs;
   for (size_t k = 0; k < drafts.size(); ++k) {
     if (drafts[k].alias >= 0) continue;
-    new_id[k] = int(organs.size());
+    (*new_id)[k] = int(organs.size());
     organs.push_back(drafts[k].organ);
-    organs.back().id = new_id[k];
+    organs.back().id = (*new_id)[k];
   }
   for (GraphOrgan& o : organs)
-    if (o.parent >= 0) o.parent = new_id[live(o.parent)];
+    if (o.parent >= 0) o.parent = (*new_id)[Survivor(drafts, o.parent)];
+  return graph;
+}
 
-  // Nodes: on the cane whose region holds them (or the nearest cane axis),
-  // at the projection of their centroid; close ones on one cane merged.
+// Nodes: on the cane whose region holds them (or the nearest cane axis),
+// at the projection of their centroid; close ones on one cane merged.
+void AddNodes(const std::vector<Instance>& instances, const GraphBuild& g,
+              const std::vector<int>& new_id, PlantGraph* graph) {
+  const GraphParams& params = g.params;
+  std::vector<GraphOrgan>& organs = graph->organs;
   struct NodeCandidate {
     int cane = -1;
     Vec3 sum = Vec3::Zero();
@@ -469,8 +510,8 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
     const Vec3 centroid = c.sum / c.n;
     std::vector<int> own;
     if (inst.cane_id >= 0)
-      for (int d : drafts_of_instance[inst.cane_id]) {
-        const int id = new_id[live(d)];
+      for (int d : g.drafts_of_instance[inst.cane_id]) {
+        const int id = new_id[Survivor(g.drafts, d)];
         if (std::find(own.begin(), own.end(), id) == own.end()) own.push_back(id);
       }
     const std::vector<int>& pool = !own.empty() ? own : all_canes;
@@ -516,8 +557,11 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
     node.position = organs[c.cane].axis.PointAt(c.s);
     organs.push_back(std::move(node));
   }
+}
 
-  // Pruning regions: a spur with its canes, basal cane first.
+// Pruning regions: a spur with its canes, basal cane first.
+void AddRegions(PlantGraph* graph) {
+  const std::vector<GraphOrgan>& organs = graph->organs;
   for (const GraphOrgan& o : organs) {
     if (o.cls != SemanticClass::kSpur) continue;
     std::vector<int> canes;
@@ -529,12 +573,29 @@ PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphPa
                                                       : a < b;
     });
     GraphRegion region;
-    region.id = int(graph.regions.size());
+    region.id = int(graph->regions.size());
     region.base_organ = o.id;
     region.canes = std::move(canes);
     region.anchor = o.axis.points().front();
-    graph.regions.push_back(std::move(region));
+    graph->regions.push_back(std::move(region));
   }
+}
+
+}  // namespace
+
+PlantGraph BuildOrganGraph(const std::vector<Instance>& instances, const GraphParams& params,
+                           double thickness_span) {
+  GraphBuild g(instances, params, thickness_span);
+  for (SemanticClass cls : kWoodOrder) {
+    const size_t class_begin = g.drafts.size();
+    for (const Instance& inst : instances)
+      if (inst.cls == cls) AddInstanceOrgans(inst, &g);
+    if (cls != SemanticClass::kTrunk) MergeOrphans(class_begin, &g);
+  }
+  std::vector<int> new_id;
+  PlantGraph graph = LiveOrgans(g.drafts, &new_id);
+  AddNodes(instances, g, new_id, &graph);
+  AddRegions(&graph);
   graph.LinkChildren();
   return graph;
 }
