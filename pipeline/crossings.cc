@@ -4,13 +4,23 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <sstream>
 #include <utility>
 
+#include "core/error.h"
 #include "pipeline/axis_frames.h"
 #include "pipeline/neighbors.h"
 #include "pipeline/tube_fit.h"
 
 namespace pb::pipeline {
+
+void CrossingParams::Validate() const {
+  if (!(fit_end > fit_start)) {
+    std::ostringstream os;
+    os << "fit_end (" << fit_end << ") must be greater than fit_start (" << fit_start << ")";
+    throw InputError(os.str());
+  }
+}
 
 namespace {
 
@@ -203,14 +213,16 @@ std::vector<int> BestPairing(const std::vector<std::vector<double>>& cost) {
 }
 
 // Pair the pieces at each junction away from the root: per piece a tube fit
-// over 1.2 to 4 cm from the junction (nearer, the canes' points mix) gives
-// the direction away from the junction and the radius. Per piece: its partner at its start and at its end (-1: none).
+// between params.fit_start and params.fit_end from the junction (nearer,
+// the canes' points mix) gives the direction away from the junction and the
+// radius. Per piece: its partner at its start and at its end (-1: none).
 std::vector<std::array<int, 2>> LinkPieces(const std::vector<Vec3f>& points,
                                            const std::vector<WoodBranch>& branches,
-                                           const CrossingLayout& layout, double slice) {
+                                           const CrossingLayout& layout, double slice,
+                                           const CrossingParams& params) {
   FitWindow window;
-  window.skip = std::max(1, int(std::round(0.012 / slice)));
-  window.reach = std::max(window.skip + 2, int(std::round(0.04 / slice)));
+  window.skip = std::max(1, int(std::round(params.fit_start / slice)));
+  window.reach = std::max(window.skip + 2, int(std::round(params.fit_end / slice)));
   std::vector<std::array<int, 2>> link(layout.pieces.size(), {-1, -1});
   for (const Junction& J : layout.junctions) {
     if (J.root || J.pieces.size() < 2) continue;
@@ -382,18 +394,15 @@ void SplitRootZone(const std::vector<Vec3f>& points, double slice, double root_z
 
 std::vector<WoodBranch> PairCrossings(const std::vector<Vec3f>& points,
                                       const std::vector<WoodBranch>& branches, double slice,
-                                      double root_zone) {
+                                      double root_zone, const CrossingParams& params) {
   if (branches.size() < 2) return branches;
-  // Children joining a branch within 3 cm meet at one junction: where two
-  // canes cross at a shallow angle their points mix over a few centimetres,
-  // and the side paths of the crossing leave at different places.
-  const int merge_gap = std::max(1, int(std::round(0.03 / slice)));
+  const int merge_gap = std::max(1, int(std::round(params.merge_distance / slice)));
   CrossingLayout layout;
   std::vector<int> junction_of_child;
   layout.junctions = FindJunctions(branches, slice, root_zone, merge_gap, &junction_of_child);
   CutPieces(branches, junction_of_child, &layout);
   AssignPiecePoints(branches, &layout);
-  const std::vector<std::array<int, 2>> link = LinkPieces(points, branches, layout, slice);
+  const std::vector<std::array<int, 2>> link = LinkPieces(points, branches, layout, slice, params);
   std::vector<WoodBranch> out = WalkChains(branches, layout, link, slice);
   SplitRootZone(points, slice, root_zone, &out);
   // Paths that are empty (pieces without points) are dropped.

@@ -8,7 +8,6 @@
 
 #include "core/stats.h"
 #include "pipeline/branch_tracing.h"
-#include "pipeline/crossings.h"
 #include "pipeline/neighbors.h"
 #include "pipeline/tube_fit.h"
 
@@ -395,7 +394,7 @@ void AddInstanceOrgans(const Instance& inst, GraphBuild* g) {
   // together) is two thirds of the shortest branch worth an organ.
   if (cls == SemanticClass::kCane)
     branches = PairCrossings(wood, branches, params.slice_length,
-                             2 * params.branch_min_length / 3);
+                             2 * params.branch_min_length / 3, params.crossing);
 
   for (size_t b = 0; b < branches.size(); ++b) {
     WoodBranch& br = branches[b];

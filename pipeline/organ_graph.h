@@ -7,6 +7,7 @@
 
 #include "core/config.h"
 #include "pipeline/clustering.h"
+#include "pipeline/crossings.h"
 #include "plants/agronomy/plant_graph.h"
 
 namespace pb::pipeline {
@@ -21,6 +22,7 @@ struct GraphParams {
   double node_min_points = 10;     // fewest points of a node
   double branch_min_length = 0.03;  // m; shorter side paths of an instance stay with it
   double node_merge_distance = 0.01;  // m; nodes closer than this along a cane are one node
+  CrossingParams crossing;            // canes crossing or touching within one instance
 
   template <class A>
   void Visit(A& a) {
@@ -35,6 +37,7 @@ struct GraphParams {
       "side path of an instance (m) long enough to be an organ of its own", Range{0.001, 1.0});
     a("node_merge_distance", node_merge_distance,
       "nodes of one cane closer than this along it (m) are one node", Range{0.0, 0.1});
+    a("crossing", crossing, "canes crossing or touching within one instance");
   }
 };
 
