@@ -1,5 +1,8 @@
 add_library(prunebench_sim
   appearance.cc camera.cc dataset.cc renderer.cc scene.cc trajectory.cc)
+# The Embree renderer's stages (renderer.cc is its frame loop).
+target_sources(prunebench_sim PRIVATE
+  background_grid.cc embree_scene.cc shading_queue.cc surface_shading.cc thin_structures.cc)
 add_library(prunebench::sim ALIAS prunebench_sim)
 target_link_libraries(prunebench_sim PUBLIC prunebench::core prunebench::plants
   PRIVATE embree)

@@ -1,6 +1,6 @@
 // Embree ray-casting renderer: depth, semantic and instance images and a
 // shaded, textured RGB image for a pinhole camera. Embree stays inside
-// renderer.cc.
+// renderer.cc and embree_scene.cc.
 //
 // Sampling. One ray through each pixel centre gives the pixel's depth,
 // labels and colour. A tube or sphere whose image is narrower than
