@@ -61,6 +61,232 @@ ParsedRoute ParseRoute(const std::string& entry) {
   return r;
 }
 
+// The model's per-pixel buffers and the frame's truth, as raw pointers: in
+// the per-pixel loops, byte stores would otherwise make the compiler reload
+// every vector's data pointer.
+struct Pixels {
+  int8_t* label;
+  uint8_t* pred;
+  uint8_t* wrong;
+  uint16_t* dist;
+  int8_t* adjacent;
+  uint64_t* keys;
+  uint32_t* organ_pixels;
+  const uint8_t* semantic;
+  const uint16_t* instance;
+  const uint8_t* ids;
+  size_t n;
+};
+
+// Scored index and starting prediction (the truth) of every pixel, and the
+// pixels per class; counts visible pixels per organ unless `perfect`.
+std::array<int64_t, kMaxClasses> LabelPixels(const Pixels& px, const int8_t* index_of, int num,
+                                             bool perfect) {
+  std::array<int64_t, kMaxClasses> count{};
+  for (size_t i = 0; i < px.n; ++i) {
+    const int8_t k = index_of[px.semantic[i]];
+    px.label[i] = k;
+    px.pred[i] = k >= 0 ? px.ids[k] : ToId(SemanticClass::kBackground);
+    px.wrong[i] = 0;
+    if (k >= 0) ++count[k];
+    if (k >= 0 && !perfect) ++px.organ_pixels[px.instance[i]];
+  }
+  return count;
+}
+
+// Budgets of this frame: misses per class and per route, false positives.
+struct FrameBudgets {
+  std::array<int64_t, kMaxClasses> miss{}, to_background{}, dilate{}, blobs{};
+};
+
+// Route: SegmentationErrorModel::Route (from, to, share), private to the model.
+template <class Route>
+FrameBudgets MakeBudgets(const SegmentationParams& P, const std::array<int64_t, kMaxClasses>& count,
+                         const std::vector<double>& recall, const std::vector<double>& fpr,
+                         const std::vector<Route>& routes, int num, Rng& rng,
+                         std::vector<int64_t>& routed) {
+  FrameBudgets b;
+  std::array<int64_t, kMaxClasses> fp_cap{}, inflow{};
+  std::array<double, kMaxClasses> jitter_fn{}, jitter_fp{};
+  for (int k = 0; k < num; ++k) {
+    jitter_fn[k] = std::max(0.0, rng.Normal(1.0, P.frame_jitter));
+    jitter_fp[k] = std::max(0.0, rng.Normal(1.0, P.frame_jitter));
+    b.miss[k] = std::min(count[k], int64_t(std::llround((1 - recall[k]) * count[k] * jitter_fn[k])));
+    fp_cap[k] = int64_t(std::llround(fpr[k] * count[k] * jitter_fp[k]));
+    b.to_background[k] = b.miss[k];
+  }
+  for (size_t r = 0; r < routes.size(); ++r) {
+    const Route& route = routes[r];
+    const int64_t want = std::llround(route.share * count[route.from] * jitter_fn[route.from]);
+    // A route may not push its target past its false-positive budget.
+    const int64_t c = std::clamp<int64_t>(std::min(want, fp_cap[route.to] - inflow[route.to]), 0,
+                                          b.to_background[route.from]);
+    routed[r] = c;
+    inflow[route.to] += c;
+    b.to_background[route.from] -= c;
+  }
+  for (int k = 0; k < num; ++k) {
+    const int64_t rest = std::max<int64_t>(0, fp_cap[k] - inflow[k]);
+    b.dilate[k] = std::llround(P.dilation_share * rest);
+    b.blobs[k] = rest - b.dilate[k];
+  }
+  return b;
+}
+
+// Misses: per class, the highest-ranked pixels; those near the boundary
+// become background, the others go to the routes' classes.
+template <class Route>
+void MarkMisses(const Pixels& px, const SegmentationParams& P, uint64_t seed, const float* patch,
+                const float* route_field, const std::array<int64_t, kMaxClasses>& count,
+                const FrameBudgets& budget, const std::vector<Route>& routes,
+                const std::vector<int64_t>& routed, int num) {
+  std::array<int64_t, kMaxClasses + 1> start{};
+  for (int k = 0; k < num; ++k) start[k + 1] = start[k] + count[k];
+  {
+    std::array<int64_t, kMaxClasses> fill{};
+    const float bw = float(P.boundary_weight), pw = float(P.patch_weight), ow = float(P.organ_weight);
+    const uint32_t small_px = uint32_t(P.small_part_px);
+    for (size_t i = 0; i < px.n; ++i) {
+      const int k = px.label[i];
+      if (k < 0) continue;
+      const uint16_t inst = px.instance[i];
+      const uint64_t organ = inst ? inst : 0x10000u + px.ids[k];
+      const float bias = noise::FastNormal(noise::Hash(seed, organ));
+      const bool small = inst && px.organ_pixels[inst] < small_px;
+      const float score = bw * 3.0f / (3.0f + px.dist[i]) + pw * patch[i] + ow * bias +
+                          (small ? 100.0f : 0.0f);
+      px.keys[start[k] + fill[k]++] = noise::DescendingKey(score, uint32_t(i));
+    }
+  }
+  for (size_t i = 0; i < px.n; ++i) px.organ_pixels[px.instance[i]] = 0;
+  const float bw = float(P.boundary_weight);
+  for (int k = 0; k < num; ++k) {
+    uint64_t* b = px.keys + start[k];
+    uint64_t* e = b + count[k];
+    uint64_t* m = b + budget.miss[k];
+    if (m == b) continue;
+    std::nth_element(b, m, e);
+    // Misses near the boundary become background (erosion) ...
+    for (uint64_t* p = b; p < m; ++p) {
+      const uint32_t i = noise::KeyIndex(*p);
+      *p = noise::DescendingKey(bw * 3.0f / (3.0f + px.dist[i]) + route_field[i], i);
+    }
+    uint64_t* cur = b + budget.to_background[k];
+    std::nth_element(b, cur, m);
+    for (uint64_t* p = b; p < cur; ++p) {
+      const uint32_t i = noise::KeyIndex(*p);
+      px.pred[i] = ToId(SemanticClass::kBackground);
+      px.wrong[i] = 1;
+    }
+    // ... the others go to confused classes in coherent patches.
+    for (uint64_t* p = cur; p < m; ++p) {
+      const uint32_t i = noise::KeyIndex(*p);
+      *p = noise::DescendingKey(route_field[i], i);
+    }
+    for (size_t r = 0; r < routes.size(); ++r) {
+      if (routes[r].from != k || routed[r] == 0) continue;
+      uint64_t* next = cur + routed[r];
+      std::nth_element(cur, next, m);
+      for (uint64_t* p = cur; p < next; ++p) {
+        const uint32_t i = noise::KeyIndex(*p);
+        px.pred[i] = px.ids[routes[r].to];
+        px.wrong[i] = 1;
+      }
+      cur = next;
+    }
+  }
+}
+
+// Background pixels within reach of a scored class, for dilation and blobs.
+struct NearBackground {
+  const uint32_t* pixels;
+  size_t size;
+};
+
+// Collects them into `near`; returns how many.
+size_t CollectNearBackground(const Pixels& px, const SegmentationParams& P, uint32_t* near) {
+  size_t num_near = 0;
+  const uint16_t reach =
+      uint16_t(std::min(3 * std::max(P.max_dilation_px, P.blob_radius_px), int(kFar) - 1));
+  for (size_t i = 0; i < px.n; ++i)
+    if ((px.label[i] < 0) & (px.adjacent[i] >= 0) & (px.dist[i] <= reach)) near[num_near++] = uint32_t(i);
+  return num_near;
+}
+
+// Ranks the still-correct near background pixels within max_dist_px of
+// each class into keys[first[k] ..): by the blob field `blob_grid` (every
+// kBlobGrid px, bilinear in between) or, without it, nearest first.
+void FillCandidates(const Pixels& px, const NearBackground& near, int max_dist_px, const float* blob_grid,
+                    int w, int num, Rng& rng, std::array<int64_t, kMaxClasses + 1>& first) {
+  std::array<int64_t, kMaxClasses> count{};
+  const uint16_t max_dist = uint16_t(std::min(3 * max_dist_px, int(kFar) - 1));
+  auto eligible = [&](uint32_t i) { return !px.wrong[i] && px.dist[i] <= max_dist; };
+  for (size_t j = 0; j < near.size; ++j)
+    if (eligible(near.pixels[j])) ++count[px.adjacent[near.pixels[j]]];
+  first[0] = 0;
+  for (int k = 0; k < num; ++k) first[k + 1] = first[k] + count[k];
+  std::array<int64_t, kMaxClasses> fill{};
+  const int gw = (w - 1) / kBlobGrid + 2;
+  for (size_t j = 0; j < near.size; ++j) {
+    const uint32_t i = near.pixels[j];
+    if (!eligible(i)) continue;
+    float score;
+    if (blob_grid) {
+      const int v = int(i / uint32_t(w)), u = int(i - uint32_t(v) * uint32_t(w));
+      const float x = float(u) / kBlobGrid, y = float(v) / kBlobGrid;
+      const int ix = int(x), iy = int(y);
+      const float tx = x - ix, ty = y - iy;
+      const float* g0 = blob_grid + size_t(iy) * gw + ix;
+      const float* g1 = g0 + gw;
+      score = (1 - ty) * ((1 - tx) * g0[0] + tx * g0[1]) + ty * ((1 - tx) * g1[0] + tx * g1[1]);
+    } else {
+      // Nearest first, with ragged edges.
+      score = -float(px.dist[i]) + 2.4f * float(rng.Uniform());
+    }
+    const int k = px.adjacent[i];
+    px.keys[first[k] + fill[k]++] = noise::DescendingKey(score, i);
+  }
+}
+
+// Predicts class k on up to `take` of its best candidates; returns how many.
+int64_t Claim(const Pixels& px, int k, int64_t take, const std::array<int64_t, kMaxClasses + 1>& first) {
+  uint64_t* b = px.keys + first[k];
+  const int64_t c = std::min(take, first[k + 1] - first[k]);
+  if (c <= 0) return int64_t(0);
+  std::nth_element(b, b + c, px.keys + first[k + 1]);
+  for (uint64_t* p = b; p < b + c; ++p) {
+    const uint32_t i = noise::KeyIndex(*p);
+    px.pred[i] = px.ids[k];
+    px.wrong[i] = 1;
+  }
+  return c;
+}
+
+// Probability * 255 in integers: by distance to the boundary (px.dist, of
+// the predicted classes) for correct pixels (the drop falls off over
+// 1.5 px), flat for wrong ones; plus uniform noise of std
+// confidence_noise, eight pixels per draw.
+void WriteConfidence(const Pixels& px, const SegmentationParams& P, int num, Rng& rng, uint8_t* out_conf) {
+  constexpr int kNear = 32;  // chamfer units (1/3 px) beyond which the drop is gone
+  std::array<int, kNear + 2> level{};
+  for (int d = 0; d <= kNear; ++d)
+    level[d] = int(std::lround(255 * (P.confidence_correct -
+                                      P.confidence_boundary_drop * std::exp(-d / 4.5))));
+  level[kNear + 1] = int(std::lround(255 * P.confidence_wrong));
+  std::array<int, 256> jitter{};
+  for (int b = 0; b < 256; ++b)
+    jitter[b] = int(std::lround((b - 127.5) / 127.5 * std::sqrt(3.0) * P.confidence_noise * 255));
+  const int lo = int(std::ceil(255.0 / (num + 1))), hi = 255;
+  uint64_t bits = 0;
+  for (size_t i = 0; i < px.n; ++i) {
+    if ((i & 7) == 0) bits = rng.NextU64();
+    const int j = jitter[bits & 0xFF];
+    bits >>= 8;
+    const int base = px.wrong[i] ? level[kNear + 1] : level[std::min<int>(px.dist[i], kNear)];
+    out_conf[i] = uint8_t(std::clamp(base + j, lo, hi));
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& SegmentationPresetNames() {
@@ -359,31 +585,20 @@ void SegmentationErrorModel::Apply(const RenderedFrame& truth, const CameraIntri
   seg.data.resize(n);
   conf.data.resize(n);
   Resize(n);
+  const Pixels px{.label = label_.data(),
+                  .pred = pred_.data(),
+                  .wrong = wrong_.data(),
+                  .dist = dist_.data(),
+                  .adjacent = adjacent_.data(),
+                  .keys = keys_.data(),
+                  .organ_pixels = organ_pixels_.data(),
+                  .semantic = truth.semantic.data.data(),
+                  .instance = truth.instance.data.data(),
+                  .ids = ids_.data(),
+                  .n = n};
 
-  // Raw pointers in the per-pixel loops: byte stores would otherwise make
-  // the compiler reload every vector's data pointer.
-  int8_t* const label = label_.data();
-  uint8_t* const pred = pred_.data();
-  uint8_t* const wrong = wrong_.data();
-  uint16_t* const dist = dist_.data();
-  int8_t* const adjacent = adjacent_.data();
-  uint64_t* const keys = keys_.data();
-  uint32_t* const organ_pixels = organ_pixels_.data();
-  const uint8_t* const semantic = truth.semantic.data.data();
-  const uint16_t* const instance = truth.instance.data.data();
-  const uint8_t* const ids = ids_.data();
-
-  std::array<int64_t, kMaxClasses> count{};
-  const bool perfect = perfect_;
-  for (size_t i = 0; i < n; ++i) {
-    const int8_t k = index_of_[semantic[i]];
-    label[i] = k;
-    pred[i] = k >= 0 ? ids[k] : ToId(SemanticClass::kBackground);
-    wrong[i] = 0;
-    if (k >= 0) ++count[k];
-    if (k >= 0 && !perfect) ++organ_pixels[instance[i]];
-  }
-  if (perfect) {
+  const std::array<int64_t, kMaxClasses> count = LabelPixels(px, index_of_, num_, perfect_);
+  if (perfect_) {
     std::copy(pred_.begin(), pred_.end(), seg.data.begin());
     std::fill(conf.data.begin(), conf.data.end(), uint8_t(255));
     return;
@@ -391,187 +606,32 @@ void SegmentationErrorModel::Apply(const RenderedFrame& truth, const CameraIntri
   DistanceToBoundary(label_, w, h, true);
   MissRanking(truth, camera, X_WC);
 
-  // Budgets of this frame: misses per class and per route, false positives.
-  const auto& P = params_;
-  std::array<int64_t, kMaxClasses> miss{}, fp_cap{}, inflow{}, to_background{}, dilate{}, blobs{};
-  std::array<double, kMaxClasses> jitter_fn{}, jitter_fp{};
-  for (int k = 0; k < num_; ++k) {
-    jitter_fn[k] = std::max(0.0, rng.Normal(1.0, P.frame_jitter));
-    jitter_fp[k] = std::max(0.0, rng.Normal(1.0, P.frame_jitter));
-    miss[k] = std::min(count[k], int64_t(std::llround((1 - recall_[k]) * count[k] * jitter_fn[k])));
-    fp_cap[k] = int64_t(std::llround(fpr_[k] * count[k] * jitter_fp[k]));
-    to_background[k] = miss[k];
-  }
-  std::vector<int64_t>& routed = routed_;
-  for (size_t r = 0; r < routes_.size(); ++r) {
-    const Route& route = routes_[r];
-    const int64_t want = std::llround(route.share * count[route.from] * jitter_fn[route.from]);
-    // A route may not push its target past its false-positive budget.
-    const int64_t c = std::clamp<int64_t>(std::min(want, fp_cap[route.to] - inflow[route.to]), 0,
-                                          to_background[route.from]);
-    routed[r] = c;
-    inflow[route.to] += c;
-    to_background[route.from] -= c;
-  }
-  for (int k = 0; k < num_; ++k) {
-    const int64_t rest = std::max<int64_t>(0, fp_cap[k] - inflow[k]);
-    dilate[k] = std::llround(P.dilation_share * rest);
-    blobs[k] = rest - dilate[k];
-  }
-
-  // Misses: per class, the highest-ranked pixels.
-  std::array<int64_t, kMaxClasses + 1> start{};
-  for (int k = 0; k < num_; ++k) start[k + 1] = start[k] + count[k];
-  {
-    std::array<int64_t, kMaxClasses> fill{};
-    const float bw = float(P.boundary_weight), pw = float(P.patch_weight), ow = float(P.organ_weight);
-    const float* patch = patch_.data();
-    const uint32_t small_px = uint32_t(P.small_part_px);
-    for (size_t i = 0; i < n; ++i) {
-      const int k = label[i];
-      if (k < 0) continue;
-      const uint16_t inst = instance[i];
-      const uint64_t organ = inst ? inst : 0x10000u + ids[k];
-      const float bias = noise::FastNormal(noise::Hash(seed_, organ));
-      const bool small = inst && organ_pixels[inst] < small_px;
-      const float score = bw * 3.0f / (3.0f + dist[i]) + pw * patch[i] + ow * bias +
-                          (small ? 100.0f : 0.0f);
-      keys[start[k] + fill[k]++] = noise::DescendingKey(score, uint32_t(i));
-    }
-  }
-  for (size_t i = 0; i < n; ++i) organ_pixels[instance[i]] = 0;
-  const float bw = float(P.boundary_weight);
-  for (int k = 0; k < num_; ++k) {
-    uint64_t* b = keys + start[k];
-    uint64_t* e = b + count[k];
-    uint64_t* m = b + miss[k];
-    if (m == b) continue;
-    std::nth_element(b, m, e);
-    // Misses near the boundary become background (erosion) ...
-    for (uint64_t* p = b; p < m; ++p) {
-      const uint32_t i = noise::KeyIndex(*p);
-      *p = noise::DescendingKey(bw * 3.0f / (3.0f + dist[i]) + route_[i], i);
-    }
-    uint64_t* cur = b + to_background[k];
-    std::nth_element(b, cur, m);
-    for (uint64_t* p = b; p < cur; ++p) {
-      const uint32_t i = noise::KeyIndex(*p);
-      pred[i] = ToId(SemanticClass::kBackground);
-      wrong[i] = 1;
-    }
-    // ... the others go to confused classes in coherent patches.
-    for (uint64_t* p = cur; p < m; ++p) {
-      const uint32_t i = noise::KeyIndex(*p);
-      *p = noise::DescendingKey(route_[i], i);
-    }
-    for (size_t r = 0; r < routes_.size(); ++r) {
-      if (routes_[r].from != k || routed[r] == 0) continue;
-      uint64_t* next = cur + routed[r];
-      std::nth_element(cur, next, m);
-      for (uint64_t* p = cur; p < next; ++p) {
-        const uint32_t i = noise::KeyIndex(*p);
-        pred[i] = ids[routes_[r].to];
-        wrong[i] = 1;
-      }
-      cur = next;
-    }
-  }
+  FrameBudgets budget = MakeBudgets(params_, count, recall_, fpr_, routes_, num_, rng, routed_);
+  MarkMisses(px, params_, seed_, patch_.data(), route_.data(), count, budget, routes_, routed_, num_);
 
   // False positives, first by dilation into the nearest background ...
   // Background pixels near a class, collected once for both stages.
-  size_t num_near = 0;
-  {
-    const uint16_t reach =
-        uint16_t(std::min(3 * std::max(P.max_dilation_px, P.blob_radius_px), int(kFar) - 1));
-    uint32_t* near = near_.data();
-    for (size_t i = 0; i < n; ++i)
-      if ((label[i] < 0) & (adjacent[i] >= 0) & (dist[i] <= reach)) near[num_near++] = uint32_t(i);
-  }
-  auto fill_candidates = [&](int max_dist_px, bool blob_field,
-                             std::array<int64_t, kMaxClasses + 1>& first) {
-    std::array<int64_t, kMaxClasses> num{};
-    const uint16_t max_dist = uint16_t(std::min(3 * max_dist_px, int(kFar) - 1));
-    const uint32_t* near = near_.data();
-    auto eligible = [&](uint32_t i) { return !wrong[i] && dist[i] <= max_dist; };
-    for (size_t j = 0; j < num_near; ++j)
-      if (eligible(near[j])) ++num[adjacent[near[j]]];
-    first[0] = 0;
-    for (int k = 0; k < num_; ++k) first[k + 1] = first[k] + num[k];
-    std::array<int64_t, kMaxClasses> fill{};
-    const int gw = (w - 1) / kBlobGrid + 2;
-    const float* grid = blob_grid_.data();
-    for (size_t j = 0; j < num_near; ++j) {
-      const uint32_t i = near[j];
-      if (!eligible(i)) continue;
-      float score;
-      if (blob_field) {
-        const int v = int(i / uint32_t(w)), u = int(i - uint32_t(v) * uint32_t(w));
-        const float x = float(u) / kBlobGrid, y = float(v) / kBlobGrid;
-        const int ix = int(x), iy = int(y);
-        const float tx = x - ix, ty = y - iy;
-        const float* g0 = grid + size_t(iy) * gw + ix;
-        const float* g1 = g0 + gw;
-        score = (1 - ty) * ((1 - tx) * g0[0] + tx * g0[1]) + ty * ((1 - tx) * g1[0] + tx * g1[1]);
-      } else {
-        // Nearest first, with ragged edges.
-        score = -float(dist[i]) + 2.4f * float(rng.Uniform());
-      }
-      const int k = adjacent[i];
-      keys[first[k] + fill[k]++] = noise::DescendingKey(score, i);
-    }
-  };
-  auto claim = [&](int k, int64_t take, const std::array<int64_t, kMaxClasses + 1>& first) {
-    uint64_t* b = keys + first[k];
-    const int64_t c = std::min(take, first[k + 1] - first[k]);
-    if (c <= 0) return int64_t(0);
-    std::nth_element(b, b + c, keys + first[k + 1]);
-    for (uint64_t* p = b; p < b + c; ++p) {
-      const uint32_t i = noise::KeyIndex(*p);
-      pred[i] = ids[k];
-      wrong[i] = 1;
-    }
-    return c;
-  };
+  const size_t num_near = CollectNearBackground(px, params_, near_.data());
+  const NearBackground near{near_.data(), num_near};
   std::array<int64_t, kMaxClasses + 1> first{};
-  fill_candidates(P.max_dilation_px, false, first);
+  FillCandidates(px, near, params_.max_dilation_px, nullptr, w, num_, rng, first);
   int64_t blob_total = 0;
   for (int k = 0; k < num_; ++k) {
-    blobs[k] += dilate[k] - claim(k, dilate[k], first);  // what dilation cannot place
-    blob_total += blobs[k];
+    budget.blobs[k] += budget.dilate[k] - Claim(px, k, budget.dilate[k], first);  // what dilation cannot place
+    blob_total += budget.blobs[k];
   }
   // ... then as blobs where the world-anchored field peaks near the class.
   if (blob_total > 0) {
     FalsePositiveField(truth, camera, X_WC);
-    fill_candidates(P.blob_radius_px, true, first);
-    for (int k = 0; k < num_; ++k) claim(k, blobs[k], first);
+    FillCandidates(px, near, params_.blob_radius_px, blob_grid_.data(), w, num_, rng, first);
+    for (int k = 0; k < num_; ++k) Claim(px, k, budget.blobs[k], first);
   }
 
   // Confidence: distance to the predicted boundaries.
   int8_t* const pred_index = pred_index_.data();
-  for (size_t i = 0; i < n; ++i) pred_index[i] = index_of_[pred[i]];
+  for (size_t i = 0; i < n; ++i) pred_index[i] = index_of_[px.pred[i]];
   DistanceToBoundary(pred_index_, w, h, false);
-  // Probability * 255 in integers: by distance to the boundary for correct
-  // pixels (the drop falls off over 1.5 px), flat for wrong ones; plus
-  // uniform noise of std confidence_noise, eight pixels per draw.
-  constexpr int kNear = 32;  // chamfer units (1/3 px) beyond which the drop is gone
-  std::array<int, kNear + 2> level{};
-  for (int d = 0; d <= kNear; ++d)
-    level[d] = int(std::lround(255 * (P.confidence_correct -
-                                      P.confidence_boundary_drop * std::exp(-d / 4.5))));
-  level[kNear + 1] = int(std::lround(255 * P.confidence_wrong));
-  std::array<int, 256> jitter{};
-  for (int b = 0; b < 256; ++b)
-    jitter[b] = int(std::lround((b - 127.5) / 127.5 * std::sqrt(3.0) * P.confidence_noise * 255));
-  const int lo = int(std::ceil(255.0 / (num_ + 1))), hi = 255;
-  uint64_t bits = 0;
-  uint8_t* const out_conf = conf.data.data();
-  for (size_t i = 0; i < n; ++i) {
-    if ((i & 7) == 0) bits = rng.NextU64();
-    const int j = jitter[bits & 0xFF];
-    bits >>= 8;
-    const int base = wrong[i] ? level[kNear + 1] : level[std::min<int>(dist[i], kNear)];
-    out_conf[i] = uint8_t(std::clamp(base + j, lo, hi));
-  }
+  WriteConfidence(px, params_, num_, rng, conf.data.data());
   std::copy(pred_.begin(), pred_.end(), seg.data.begin());
 }
 
