@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/image.h"
+#include "core/plot_layout.h"
 #include "plants/agronomy/plant_graph.h"
 #include "plants/plant_model.h"
 
@@ -23,6 +24,8 @@ struct PreviewLayout {
   double x0 = 0, y0 = 0, z0 = 0;                  // world coordinates at the panels' left / bottom edges
   int front_left = 0, side_left = 0, bottom = 0;  // pixel columns of the panels, row of z0
   Eigen::Vector2d Project(const Vec3& p, int view) const;
+  // The panel of `view`, for drawing through plants/plant_sketch.h.
+  PlotPanel Panel(int view) const;
 };
 
 // `height_px` is the height of the drawing area (the panels add a title).
