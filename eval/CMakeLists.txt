@@ -1,4 +1,5 @@
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV draws the episode figures and the trajectory preview; core writes the PNGs.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 add_library(prunebench_eval
   compare.cc experiment.cc figures.cc matching.cc metrics.cc reference.cc report.cc)
@@ -7,7 +8,7 @@ add_library(prunebench::eval ALIAS prunebench_eval)
 target_sources(prunebench_eval PRIVATE render_command.cc pipeline_command.cc trajectory_preview.cc)
 target_link_libraries(prunebench_eval
   PUBLIC prunebench::core prunebench::plants prunebench::sim prunebench::pipeline
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE opencv_core opencv_imgproc)
 target_include_directories(prunebench_eval SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(prunebench_eval PRIVATE PB_VERSION="${PROJECT_VERSION}")
 add_dependencies(prunebench_eval pb_git_revision)

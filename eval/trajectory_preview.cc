@@ -4,12 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/classes.h"
 #include "core/error.h"
-#include "core/file_io.h"
+#include "core/image_io.h"
+#include "core/plot_layout.h"
+#include "plants/plant_sketch.h"
 
 namespace pb::eval {
 namespace {
@@ -19,56 +19,26 @@ constexpr int kMaxWidthPx = 1600;
 constexpr int kMaxPanelsHeightPx = 1300;
 constexpr int kTitlePx = 76;
 constexpr int kGapPx = 30;
+constexpr int kMaxLinePx = 12;  // thicker organs would hide the path
 
+// The front panel (x right, z up) above the top panel (x right, y up).
 struct Layout {
-  double scale = 1.0;  // px per m
-  double x0 = 0, y1 = 0, z1 = 0;  // world values at the panels' left and top edges
-  int front_top = 0, top_top = 0;
-  // view 0: front (x right, z up); view 1: top (x right, y up).
+  PlotPanel front, top;
   cv::Point2f Project(const Vec3& p, int view) const {
-    const float u = float((p.x() - x0) * scale);
-    if (view == 0) return {u, float(front_top + (z1 - p.z()) * scale)};
-    return {u, float(top_top + (y1 - p.y()) * scale)};
+    const Eigen::Vector2d q = (view == 0 ? front : top).Project(p);
+    return {float(q.x()), float(q.y())};
   }
 };
 
-cv::Scalar Bgr(const std::array<uint8_t, 3>& c, double fade = 0.0) {
-  auto f = [&](uint8_t v) { return v + fade * (255 - v); };
-  return cv::Scalar(f(c[2]), f(c[1]), f(c[0]));
-}
+// Blue at the start of the path, red at its end (RGB).
+cv::Scalar TimeColour(double f) { return cv::Scalar(220 * f, 40, 220 * (1 - f)); }
 
-// Blue at the start of the path, red at its end.
-cv::Scalar TimeColour(double f) { return cv::Scalar(220 * (1 - f), 40, 220 * f); }
-
-void DrawPlant(cv::Mat& img, const Layout& L, const plants::PlantModel& plant, double fade) {
-  for (int view = 0; view < 2; ++view) {
-    for (const auto& organ : plant.organs) {
-      const cv::Scalar colour = Bgr(ClassColor(organ.cls), fade);
-      if (!organ.mesh.empty()) {  // leaf blades and fruit
-        for (const auto& t : organ.mesh.triangles) {
-          cv::Point tri[3];
-          for (int k = 0; k < 3; ++k) {
-            const cv::Point2f q = L.Project(organ.mesh.vertices[size_t(t[k])], view);
-            tri[k] = cv::Point(int(std::lround(q.x * 16)), int(std::lround(q.y * 16)));
-          }
-          cv::fillConvexPoly(img, tri, 3, colour, cv::LINE_AA, 4);
-        }
-        continue;
-      }
-      if (organ.skeleton.empty()) {
-        const int r = std::max(1, int(std::lround(organ.radius * L.scale)));
-        cv::circle(img, L.Project(organ.position, view), r, colour, cv::FILLED, cv::LINE_AA);
-        continue;
-      }
-      for (size_t i = 1; i < organ.skeleton.size(); ++i) {
-        const auto& a = organ.skeleton[i - 1];
-        const auto& b = organ.skeleton[i];
-        const int w = std::clamp(int(std::lround((a[3] + b[3]) * L.scale)), 1, 12);
-        cv::line(img, L.Project(a.head<3>(), view), L.Project(b.head<3>(), view), colour, w,
-                 cv::LINE_AA);
-      }
-    }
-  }
+// The plant's organs in class colours faded by `fade`, in both panels.
+void DrawPlant(RgbImage& image, const Layout& L, const plants::PlantModel& plant, double fade) {
+  std::vector<plants::SketchItem> items[2];
+  plants::AddOrganItems(plant, plants::OrganStyle{.show_pruning = false, .fade = fade}, items);
+  plants::DrawSketchItems(image, L.front, items[0], kMaxLinePx);
+  plants::DrawSketchItems(image, L.top, items[1], kMaxLinePx);
 }
 
 // The image rectangle at `depth` in front of the camera, and its apex.
@@ -96,51 +66,46 @@ void WriteTrajectoryPreview(const std::filesystem::path& path, const std::string
                             const std::vector<sim::TimedPose>& poses, const CameraIntrinsics& camera) {
   // Bounds: the target plant, the targets and the whole path (neighbours are
   // drawn where they fall inside).
-  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
-  auto grow = [&](const Vec3& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  };
+  PlotBounds bounds;
   for (const auto& o : target.organs) {
-    if (o.skeleton.empty()) grow(o.position);
-    for (const auto& q : o.skeleton) grow(q.head<3>());
-    for (const Vec3& v : o.mesh.vertices) grow(v);
+    if (o.skeleton.empty()) bounds.Extend(o.position);
+    for (const auto& q : o.skeleton) bounds.Extend(q.head<3>());
+    for (const Vec3& v : o.mesh.vertices) bounds.Extend(v);
   }
-  for (const Vec3& t : targets) grow(t);
-  for (const auto& p : poses) grow(p.X_WC.translation());
-  if (!(hi.x() >= lo.x())) throw InternalError("trajectory preview: nothing to draw");
-  const double margin = 0.08;
-  lo -= Vec3::Constant(margin);
-  hi += Vec3::Constant(margin);
+  for (const Vec3& t : targets) bounds.Extend(t);
+  for (const auto& p : poses) bounds.Extend(p.X_WC.translation());
+  if (bounds.Empty()) throw InternalError("trajectory preview: nothing to draw");
+  bounds.Pad(0.08);
+  const Vec3 lo = bounds.lo, hi = bounds.hi, size = bounds.Size();
 
   Layout L;
-  const Vec3 size = hi - lo;
-  L.scale = std::min(kMaxWidthPx / size.x(), (kMaxPanelsHeightPx - kGapPx) / (size.y() + size.z()));
-  L.x0 = lo.x();
-  L.y1 = hi.y();
-  L.z1 = hi.z();
-  L.front_top = kTitlePx;
-  L.top_top = kTitlePx + int(std::ceil(size.z() * L.scale)) + kGapPx;
-  const int width = std::max(820, int(std::ceil(size.x() * L.scale)));
-  const int height = L.top_top + int(std::ceil(size.y() * L.scale)) + 4;
-  cv::Mat img(height, width, CV_8UC3, cv::Scalar(252, 252, 252));
+  const double scale = std::min(kMaxWidthPx / size.x(), (kMaxPanelsHeightPx - kGapPx) / (size.y() + size.z()));
+  const int front_top = kTitlePx, top_top = kTitlePx + int(std::ceil(size.z() * scale)) + kGapPx;
+  L.front = PlotPanel{.h_axis = 0, .v_axis = 2, .scale = scale, .h0 = lo.x(), .v0 = hi.z(), .left = 0.0,
+                      .row0 = double(front_top)};
+  L.top = PlotPanel{.h_axis = 0, .v_axis = 1, .scale = scale, .h0 = lo.x(), .v0 = hi.y(), .left = 0.0,
+                    .row0 = double(top_top)};
+  const int width = std::max(820, int(std::ceil(size.x() * scale)));
+  const int height = top_top + int(std::ceil(size.y() * scale)) + 4;
+  RgbImage image(width, height, Rgb8{252, 252, 252});
+  cv::Mat img(height, width, CV_8UC3, image.data.data());  // drawn in RGB order
 
   // Panel backgrounds, the ground line and the panel names.
-  const int front_bottom = L.front_top + int(std::ceil(size.z() * L.scale));
-  cv::rectangle(img, cv::Point(0, L.front_top), cv::Point(width - 1, front_bottom),
-                cv::Scalar(245, 240, 235), cv::FILLED);
-  cv::rectangle(img, cv::Point(0, L.top_top), cv::Point(width - 1, height - 5),
+  const int front_bottom = front_top + int(std::ceil(size.z() * scale));
+  cv::rectangle(img, cv::Point(0, front_top), cv::Point(width - 1, front_bottom),
+                cv::Scalar(235, 240, 245), cv::FILLED);
+  cv::rectangle(img, cv::Point(0, top_top), cv::Point(width - 1, height - 5),
                 cv::Scalar(238, 245, 238), cv::FILLED);
   if (lo.z() < 0.0 && hi.z() > 0.0) {
     const int g = int(L.Project(Vec3(0, 0, 0), 0).y);
-    cv::line(img, cv::Point(0, g), cv::Point(width - 1, g), cv::Scalar(120, 150, 170), 1);
+    cv::line(img, cv::Point(0, g), cv::Point(width - 1, g), cv::Scalar(170, 150, 120), 1);
   }
   auto label = [&](const std::string& text, cv::Point at, double size_pt = 0.5) {
     cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, size_pt, cv::Scalar(30, 30, 30), 1,
                 cv::LINE_AA);
   };
-  label("front view (x right, z up; seen from the robot side +y)", cv::Point(8, L.front_top + 18));
-  label("top view (x right, y up; the robot side +y is up)", cv::Point(8, L.top_top + 18));
+  label("front view (x right, z up; seen from the robot side +y)", cv::Point(8, front_top + 18));
+  label("top view (x right, y up; the robot side +y is up)", cv::Point(8, top_top + 18));
 
   // The trellis wires run along the row (x) across the whole picture.
   if (target.trellis)
@@ -151,8 +116,8 @@ void WriteTrajectoryPreview(const std::filesystem::path& path, const std::string
       cv::line(img, cv::Point(0, fy), cv::Point(width - 1, fy), grey, 1, cv::LINE_AA);
       cv::line(img, cv::Point(0, ty), cv::Point(width - 1, ty), grey, 1, cv::LINE_AA);
     }
-  for (const auto& n : neighbours) DrawPlant(img, L, n, 0.7);
-  DrawPlant(img, L, target, 0.0);
+  for (const auto& n : neighbours) DrawPlant(image, L, n, 0.7);
+  DrawPlant(image, L, target, 0.0);
 
   // The path, coloured by time; frusta on a subset of the frames.
   const size_t n = poses.size();
@@ -180,15 +145,13 @@ void WriteTrajectoryPreview(const std::filesystem::path& path, const std::string
 
   char info[128];
   std::snprintf(info, sizeof(info), "%zu frames, t = %.2f .. %.2f s; 1 m = %.0f px", n,
-                n ? poses.front().t : 0.0, n ? poses.back().t : 0.0, L.scale);
+                n ? poses.front().t : 0.0, n ? poses.back().t : 0.0, scale);
   label(title, cv::Point(8, 22), 0.6);
   label(info, cv::Point(8, 44), 0.45);
   label("path: blue (start, circled) -> red (end), frusta on it; crosses: targets; grey: wires",
         cv::Point(8, 64), 0.45);
 
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) throw InputError(path.string() + ": cannot encode PNG");
-  WriteFileAtomic(path, std::string(png.begin(), png.end()));
+  WritePng(path, image);
 }
 
 }  // namespace pb::eval
