@@ -1,3 +1,4 @@
+// Organs to sketch items, and sketch items to antialiased pixels.
 #include "plants/plant_sketch.h"
 
 #include <algorithm>

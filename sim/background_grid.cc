@@ -1,3 +1,4 @@
+// The backdrop grid of one view and its interpolation (background_grid.h).
 #include "sim/background_grid.h"
 
 #include <algorithm>

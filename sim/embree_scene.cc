@@ -1,3 +1,4 @@
+// Building the Embree scene from our primitives, and casting packets into it.
 #include "sim/embree_scene.h"
 
 #include <embree3/rtcore.h>

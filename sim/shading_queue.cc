@@ -1,3 +1,4 @@
+// Shading a full batch of queued hits, and storing packet colours.
 #include "sim/shading_queue.h"
 
 namespace pb::sim::render {

@@ -1,3 +1,4 @@
+// Lighting, the per-class albedo patterns and the backdrop (surface_shading.h).
 #include "sim/surface_shading.h"
 
 #include <Eigen/Core>

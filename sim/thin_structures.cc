@@ -1,3 +1,4 @@
+// Marking the pixels thin structures can reach, and the sub-sample vote.
 #include "sim/thin_structures.h"
 
 #include <Eigen/Core>
