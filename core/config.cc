@@ -59,6 +59,9 @@ std::string ClosestKey(std::string_view key, const std::vector<std::string>& can
     const auto key_dot = key.rfind('.');
     if (key_dot != std::string_view::npos && last.size() >= 3 && key.substr(key_dot + 1) == last)
       d = std::min<size_t>(d, 1);
+    // A block that moved under another ("deleafing.k" -> "rules.deleafing.k").
+    if (c.size() > key.size() && c.ends_with(key) && c[c.size() - key.size() - 1] == '.')
+      d = std::min<size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = c;

@@ -27,6 +27,7 @@ double F1(const Tally& t, double gate_mm) {
 }
 
 bool HasLowestPetiole(const Tally& t) { return t.Count("lowest_truth") > 0; }
+bool HasFrames(const Tally& t) { return t.Count("frames") > 0; }
 
 const std::vector<MetricDef> kTable = {
     {"truth_cuts", "count", Better::kNeither,
@@ -114,6 +115,14 @@ const std::vector<MetricDef> kTable = {
      },
      [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("lowest_error_mm"), 0.5); },
      &HasLowestPetiole},
+    {"frames_unused_rate", "1", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "share of frames the pipeline did not fuse (no depth, or not matched or discarded by registration)";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("frames") - t.Count("frames_used"), t.Count("frames"), kNaN);
+     },
+     &HasFrames},
 };
 
 }  // namespace

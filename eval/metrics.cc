@@ -121,8 +121,18 @@ Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut
   return t;
 }
 
+Tally ScoreFrames(const pipeline::PipelineResult& result) {
+  Tally t;
+  t.counts["frames"] = double(result.frame_use.size());
+  t.counts["frames_used"] =
+      double(std::count(result.frame_use.begin(), result.frame_use.end(), pipeline::FrameUse::kUsed));
+  return t;
+}
+
 Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params) {
-  return ScoreCuts(outcome.truth, outcome.result.cuts, params);
+  Tally t = ScoreCuts(outcome.truth, outcome.result.cuts, params);
+  t.Add(ScoreFrames(outcome.result));
+  return t;
 }
 
 Metrics ComputeMetrics(const Tally& tally, const EvalParams& params) {

@@ -55,6 +55,9 @@ Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params);
 Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
                 const EvalParams& params);
 
+// The frame tallies: frames given, frames the pipeline fused.
+Tally ScoreFrames(const pipeline::PipelineResult& result);
+
 // Tally key of the matches at a gate: "tp_10mm".
 std::string MatchesAtGate(double gate_mm);
 

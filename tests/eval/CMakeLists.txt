@@ -6,3 +6,5 @@ pb_add_test(render_pipeline_cli_test SOURCES render_pipeline_cli_test.cc LIBS pr
 add_dependencies(render_pipeline_cli_test prunebench)
 pb_add_test(reference_test SOURCES reference_test.cc LIBS prunebench::eval)
 add_dependencies(reference_test prunebench)
+pb_add_test(episode_test SOURCES episode_test.cc LIBS prunebench::eval)
+add_dependencies(episode_test prunebench)

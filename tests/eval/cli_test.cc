@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -78,6 +80,38 @@ TEST_F(Cli, OutOfRangeAndUnknownOverride) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("did you mean 'camera.width'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Out("run")));
+}
+
+// The rules live in one block (rules.spur, rules.cane, rules.deleafing);
+// the old spellings, in a file or on the command line and in every
+// command, are refused with the key's new place.
+TEST_F(Cli, OldRuleKeysNameTheirNewPlace) {
+  const std::string exp = Write("old.yaml", "name: t\nepisodes: 1\nrules:\n  thickness_threshold: 0.006\n");
+  Result r = RunCli("run " + exp + " --out " + Out("run"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(exp + ":4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'rules.spur.thickness_threshold'"), std::string::npos) << r.output;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run scenes/experiments/smoke.yaml rules.spur_nodes=3", "rules.spur.spur_nodes"},
+      {"run scenes/experiments/pepper_lab.yaml deleafing.policy=all", "rules.deleafing.policy"},
+      {"run scenes/experiments/smoke.yaml plant.cane_rules.thickness_min=0.006", "rules.cane.thickness_min"},
+      {"render scenes/vine_row.yaml rules.base_bud_nodes=1", "rules.spur.base_bud_nodes"},
+      {"grow grapevine cane_rules.eps_distance=0.004", "rules.cane.eps_distance"},
+      {"grow pepper deleafing.k=2", "rules.deleafing.k"},
+      {"pipeline scenes rules.thickness_threshold=0.006", "rules.spur.thickness_threshold"},
+  };
+  for (const auto& [command, suggestion] : cases) {
+    r = RunCli(command + " --out " + Out("out"));
+    EXPECT_EQ(r.code, 2) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find("did you mean '" + suggestion + "'"), std::string::npos) << command << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(Out("out"))) << command;
+  }
+  // The new keys are accepted and mean the same in grow as in run.
+  r = RunCli("grow grapevine rules.spur.spur_nodes=3 rules.thickness_span=0.1 --out " + Out("g"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const pb::Json plant = pb::ReadJsonFile(Out("g") + "/plant.json");
+  EXPECT_EQ(plant["params"]["rules"]["spur"]["spur_nodes"], 3);
+  EXPECT_EQ(plant["params"]["rules"]["thickness_span"], 0.1);
 }
 
 TEST_F(Cli, CompareAndEvalRejectMalformedJson) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/compare.h"
+#include "eval/metric_table.h"
 
 namespace pb::eval {
 namespace {
@@ -95,6 +96,46 @@ TEST(Compare, MissingMetricRegresses) {
   Json cur = Summary(0.95, 3.0);
   cur["metrics"].erase("cut_recall");
   EXPECT_TRUE(CompareSummaries(Summary(0.95, 3.0), cur, Tolerances{}, "a", "b").regressed());
+}
+
+// The direction comes from the metric table, not from the name: a share of
+// unused frames has no "_mm" and is still worse when it grows.
+TEST(Compare, DirectionComesFromTheMetricTable) {
+  const MetricDef* def = FindMetric("frames_unused_rate");
+  ASSERT_NE(def, nullptr);
+  ASSERT_EQ(def->better, Better::kLower);
+  ASSERT_EQ(def->name.find("_mm"), std::string::npos);
+  auto summary = [](double unused) {
+    Json j;
+    j["schema"] = "prunebench.summary/1";
+    j["metrics"]["frames_unused_rate"] = unused;
+    return j;
+  };
+  Tolerances tol;
+  tol.errors = {0.01, 0.0};
+  const Comparison worse = CompareSummaries(summary(0.10), summary(0.30), tol, "a", "b");
+  ASSERT_EQ(worse.changes.size(), 1u);
+  EXPECT_EQ(worse.changes[0].verdict, "regressed");
+  EXPECT_DOUBLE_EQ(worse.changes[0].allowed, 0.01) << "lower-is-better metrics take the errors tolerance";
+  EXPECT_EQ(CompareSummaries(summary(0.10), summary(0.0), tol, "a", "b").changes[0].verdict, "improved");
+  EXPECT_EQ(CompareSummaries(summary(0.10), summary(0.105), tol, "a", "b").changes[0].verdict, "ok");
+}
+
+TEST(MetricTable, ResolvesGateFamiliesAndEveryComputedMetric) {
+  EXPECT_EQ(FindMetric("cut_f1_5mm")->name, "cut_f1_<G>mm");
+  EXPECT_EQ(FindMetric("cut_recall_2.5mm")->name, "cut_recall_<G>mm");
+  EXPECT_EQ(FindMetric("cut_f1_mm"), nullptr);
+  EXPECT_EQ(FindMetric("cut_f1_xmm"), nullptr);
+  EXPECT_EQ(FindMetric("no_such_metric"), nullptr);
+  EXPECT_EQ(FindMetric("truth_cuts")->better, Better::kNeither);
+  // Every metric ComputeMetrics makes has an entry, so compare and the
+  // report know its direction and digits.
+  EvalParams params;
+  params.gates_mm = {2.5, 10.0};
+  const Metrics m = ComputeMetrics(ScoreCuts(OneCanePlant(), {}, params), params);
+  for (const auto& [name, v] : m) EXPECT_NE(FindMetric(name), nullptr) << name;
+  EXPECT_TRUE(m.count("cut_precision_2.5mm"));
+  EXPECT_FALSE(m.count("frames_unused_rate")) << "no frames were scored";
 }
 
 TEST(Compare, RejectsNonSummary) {

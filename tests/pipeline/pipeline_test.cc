@@ -62,7 +62,12 @@ TEST(RunPipeline, FillsEveryStageAndUsesTheReportedPoses) {
   ASSERT_EQ(result.poses.size(), stream.frames.size());
   for (size_t i = 0; i < stream.frames.size(); ++i)
     EXPECT_TRUE(result.poses[i].isApprox(stream.frames[i].X_WC));
-  for (const char* stage : {"backproject", "fusion", "cluster", "graph", "rules"}) {
+  ASSERT_EQ(result.frame_use.size(), stream.frames.size());
+  EXPECT_EQ(result.frame_use.back(), FrameUse::kNoDepth);
+  EXPECT_EQ(result.frame_use.front(), FrameUse::kUsed);
+  EXPECT_EQ(result.crop, "grapevine");
+  EXPECT_EQ(result.rules, "spur") << "the region's cordon makes it a spur-pruned vine";
+  for (const char* stage : {"backproject", "registration", "fusion", "cluster", "graph", "rules"}) {
     ASSERT_TRUE(result.timings_s.count(stage)) << stage;
     EXPECT_GE(result.timings_s.at(stage), 0.0);
   }
@@ -70,6 +75,39 @@ TEST(RunPipeline, FillsEveryStageAndUsesTheReportedPoses) {
   EXPECT_EQ(result.graph.regions.size(), 1u);
   EXPECT_FALSE(result.cuts.empty());
   for (const agronomy::Cut& cut : result.cuts) EXPECT_EQ(cut.region, 0);
+}
+
+// The trained form picks the vine's rule set: a cordon in view means spur
+// pruning; a head without one, cane pruning; the key overrides what is seen.
+TEST(TrainingOf, FollowsTheCordonShareUnlessSet) {
+  auto cloud = [](int cordon, int cane) {
+    SemanticCloud c;
+    for (int i = 0; i < cordon; ++i) c.push_back({Vec3f::Zero(), ToId(SemanticClass::kCordon), 1.0f});
+    for (int i = 0; i < cane; ++i) c.push_back({Vec3f::Zero(), ToId(SemanticClass::kCane), 1.0f});
+    for (int i = 0; i < 5000; ++i) c.push_back({Vec3f::Zero(), ToId(SemanticClass::kLeaf), 1.0f});
+    return c;
+  };
+  PipelineParams params;  // auto, 2 %
+  EXPECT_EQ(TrainingOf(cloud(30, 970), params), "spur_cordon");
+  EXPECT_EQ(TrainingOf(cloud(10, 990), params), "cane_pruned");
+  EXPECT_EQ(TrainingOf(cloud(0, 1000), params), "cane_pruned");
+  EXPECT_EQ(TrainingOf({}, params), "spur_cordon") << "nothing seen: the default experiment's form";
+  params.training = "spur_cordon";
+  EXPECT_EQ(TrainingOf(cloud(0, 1000), params), "spur_cordon");
+  params.training = "cane_pruned";
+  EXPECT_EQ(TrainingOf(cloud(500, 500), params), "cane_pruned");
+}
+
+// The crop table: the path whose classes hold most points, grapevine on a tie.
+TEST(ChooseCrop, ThePathWhoseClassesHoldMostPoints) {
+  SemanticCloud c;
+  for (int i = 0; i < 10; ++i) c.push_back({Vec3f::Zero(), ToId(SemanticClass::kNode), 1.0f});
+  for (int i = 0; i < 10; ++i) c.push_back({Vec3f::Zero(), ToId(SemanticClass::kPetiole), 1.0f});
+  EXPECT_EQ(ChooseCrop(c, "auto"), "grapevine");
+  c.push_back({Vec3f::Zero(), ToId(SemanticClass::kFruit), 1.0f});
+  EXPECT_EQ(ChooseCrop(c, "auto"), "pepper");
+  c.push_back({Vec3f::Zero(), ToId(SemanticClass::kGround), 1.0f});
+  EXPECT_EQ(ChooseCrop(c, "auto"), "pepper") << "ground belongs to no path";
 }
 
 }  // namespace
