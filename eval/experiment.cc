@@ -32,6 +32,7 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::f
   }
   ep.fused_points = result.cloud.size();
   ep.instances = int(result.instances.size());
+  ep.crop_rules = result.crop + "/" + result.rules;
 
   {
     ScopedStageTimer t(ep.timing_s, "eval");

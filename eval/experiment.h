@@ -52,6 +52,7 @@ struct EpisodeResult {
   int frames = 0;
   size_t fused_points = 0;
   int instances = 0;
+  std::string crop_rules;  // the crop path and rule set the pipeline applied ("grapevine/spur")
   Tally tally;
   Metrics metrics;
   StageTimes timing_s;  // grow, render, pipeline, eval

@@ -197,11 +197,11 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
        << " | " << Cell(Get(result.metrics, "cut_recall_" + suffix), 3) << " | "
        << Cell(Get(result.metrics, "cut_f1_" + suffix), 3) << " |\n";
   }
-  os << "\n## Episodes\n\n| episode | plant seed | regions | frames | fused points | truth cuts | "
-        "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  os << "\n## Episodes\n\n| episode | plant seed | regions | frames | fused points | crop/rules | truth cuts | "
+        "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : result.episodes) {
     os << "| " << e.index << " | " << e.plant_seed << " | " << e.regions << " | " << e.frames << " | "
-       << e.fused_points << " | " << Get(e.metrics, "truth_cuts") << " | " << Get(e.metrics, "proposed_cuts") << " | "
+       << e.fused_points << " | " << e.crop_rules << " | " << Get(e.metrics, "truth_cuts") << " | " << Get(e.metrics, "proposed_cuts") << " | "
        << Cell(Get(e.metrics, "cut_precision"), 3) << " | " << Cell(Get(e.metrics, "cut_recall"), 3)
        << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
        << "](figures/episode_" << e.index << ".png) |\n";

@@ -5,7 +5,7 @@
 # given there.
 add_library(prunebench_pipeline
   axis_frames.cc backproject.cc branch_tracing.cc circle_fit.cc clustering.cc crop_paths.cc crossings.cc
-  neighbors.cc organ_graph.cc petioles.cc pipeline.cc registration.cc tube_fit.cc voxel_fusion.cc)
+  neighbors.cc organ_graph.cc petioles.cc pipeline.cc registration.cc tube_fit.cc voxel_fusion.cc wood_tree.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).

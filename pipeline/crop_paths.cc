@@ -1,6 +1,7 @@
 #include "pipeline/crop_paths.h"
 
 #include "core/error.h"
+#include "pipeline/wood_tree.h"
 
 namespace pb::pipeline {
 namespace {
@@ -19,8 +20,12 @@ void RunGrapevine(const PipelineParams& params, const agronomy::PruningRules& ru
   }
   ScopedStageTimer t(r->timings_s, "rules");
   const bool cane = TrainingOf(r->cloud, params) == "cane_pruned";
-  // Gentle pruning works on the two sides of the head, as the truth does.
-  if (cane) r->graph.regions = agronomy::CaneSides(r->graph);
+  // Gentle pruning walks one tree from the head and works on its two
+  // sides, as the truth does.
+  if (cane) {
+    ConnectWoodToTrunk(&r->graph);
+    r->graph.regions = agronomy::CaneSides(r->graph);
+  }
   const RuleSet set = cane ? RuleSet::kCane : RuleSet::kSpur;
   r->cuts = agronomy::Prune(r->graph, rules, set);
   r->rules = std::string(agronomy::RuleSetName(set));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pipeline/wood_tree.h"
 #include "tests/pipeline/synthetic.h"
 
 namespace pb::pipeline {
@@ -96,6 +97,44 @@ TEST(TrainingOf, FollowsTheCordonShareUnlessSet) {
   EXPECT_EQ(TrainingOf(cloud(0, 1000), params), "spur_cordon");
   params.training = "cane_pruned";
   EXPECT_EQ(TrainingOf(cloud(500, 500), params), "cane_pruned");
+}
+
+// Loose wood joins the tree at the organ its base lies on, nearest first,
+// so the gentle-pruning rules can walk the vine from its head.
+TEST(ConnectWoodToTrunk, HangsLooseWoodFromTheWoodItGrowsFrom) {
+  agronomy::PlantGraph g;
+  auto add = [&](SemanticClass cls, int parent, std::vector<Vec3> axis) {
+    agronomy::GraphOrgan o;
+    o.id = int(g.organs.size());
+    o.cls = cls;
+    o.parent = parent;
+    o.axis = Polyline(std::move(axis));
+    g.organs.push_back(o);
+    return o.id;
+  };
+  const int arm = add(SemanticClass::kArm, -1, {{0, 0, 0.80}, {0.30, 0, 0.80}});
+  const int trunk = add(SemanticClass::kTrunk, -1, {{0, 0, 0}, {0, 0, 0.80}});
+  const int spur = add(SemanticClass::kSpur, -1, {{0.20, 0, 0.81}, {0.20, 0, 0.86}});
+  const int cane = add(SemanticClass::kCane, spur, {{0.20, 0, 0.86}, {0.20, 0, 1.20}});
+  const int lone = add(SemanticClass::kCane, -1, {{-0.01, 0, 0.50}, {-0.30, 0, 0.70}});
+  agronomy::GraphOrgan node;
+  node.id = int(g.organs.size());
+  node.cls = SemanticClass::kNode;
+  node.parent = cane;
+  node.position = {0.20, 0, 0.95};
+  g.organs.push_back(node);
+
+  ConnectWoodToTrunk(&g);
+  EXPECT_EQ(g.organ(trunk).parent, -1);
+  EXPECT_EQ(g.organ(arm).parent, trunk);
+  EXPECT_NEAR(g.organ(arm).attach_s, 0.80, 1e-9);
+  EXPECT_EQ(g.organ(spur).parent, arm);
+  EXPECT_NEAR(g.organ(spur).attach_s, 0.20, 1e-9);
+  EXPECT_EQ(g.organ(cane).parent, spur) << "attached wood keeps its parent";
+  EXPECT_EQ(g.organ(lone).parent, trunk);
+  EXPECT_NEAR(g.organ(lone).attach_s, 0.50, 1e-9);
+  EXPECT_EQ(g.organ(node.id).parent, cane);
+  EXPECT_EQ(g.organ(trunk).children.size(), 2u);
 }
 
 // The crop table: the path whose classes hold most points, grapevine on a tie.
