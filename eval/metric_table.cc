@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "eval/trajectory_metrics.h"
+
 namespace pb::eval {
 namespace {
 
@@ -27,7 +29,13 @@ double F1(const Tally& t, double gate_mm) {
 }
 
 bool HasLowestPetiole(const Tally& t) { return t.Count("lowest_truth") > 0; }
-bool HasFrames(const Tally& t) { return t.Count("frames") > 0; }
+bool HasFrames(const Tally& t) { return t.Count("frames_captured") > 0; }
+bool HasPoses(const Tally& t) { return !t.Samples("pose_error_mm").empty(); }
+bool HasPosePairs(const Tally& t) { return !t.Samples("pose_rpe_mm").empty(); }
+
+double MeanPerEpisode(const Tally& t, const char* key) {
+  return Ratio(t.Count(key), t.Count("episodes_with_frames"), kNaN);
+}
 
 const std::vector<MetricDef> kTable = {
     {"truth_cuts", "count", Better::kNeither,
@@ -120,9 +128,55 @@ const std::vector<MetricDef> kTable = {
        return "share of frames the pipeline did not fuse (no depth, or not matched or discarded by registration)";
      },
      [](const Tally& t, const EvalParams&, double) {
-       return Ratio(t.Count("frames") - t.Count("frames_used"), t.Count("frames"), kNaN);
+       return Ratio(t.Count("frames_captured") - t.Count("frames_used"), t.Count("frames_captured"), kNaN);
      },
      &HasFrames},
+    {"pose_ate_mm", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "RMS distance (mm) of the fused frames' camera positions from the true ones in the world frame, "
+              "not aligned (cuts are made in that frame)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Rms(t.Samples("pose_error_mm")); }, &HasPoses},
+    {"pose_ate_aligned_mm", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "the same after a rigid Horn/Umeyama alignment of each episode's trajectory (as the TUM tools report "
+              "ATE)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Rms(t.Samples("pose_aligned_error_mm")); },
+     &HasPoses},
+    {"pose_rpe_mm", "mm", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "RMS translation error (mm) of the relative motion between consecutive fused frames";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Rms(t.Samples("pose_rpe_mm")); }, &HasPosePairs},
+    {"pose_rpe_deg", "deg", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "RMS rotation error (deg) of the relative motion between consecutive fused frames";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Rms(t.Samples("pose_rpe_deg")); }, &HasPosePairs},
+    {"frames_captured_mean", "per episode", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "frames per episode (VINUM table 4: captured)"; },
+     [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "frames_captured"); }, &HasFrames},
+    {"frames_not_matched_mean", "per episode", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "frames per episode registration found no alignment for (table 4: not matched)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "frames_not_matched"); },
+     &HasFrames},
+    {"frames_discarded_mean", "per episode", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "frames per episode whose alignment registration rejected (table 4: discarded)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "frames_discarded"); },
+     &HasFrames},
+    {"frames_used_mean", "per episode", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "frames per episode fused (table 4: used)"; },
+     [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "frames_used"); }, &HasFrames},
+    {"fused_points_mean", "per episode", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "points of the fused cloud per episode (table 4: points)";
+     },
+     [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "fused_points"); }, &HasFrames},
 };
 
 }  // namespace

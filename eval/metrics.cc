@@ -7,6 +7,7 @@
 #include "core/polyline.h"
 #include "eval/matching.h"
 #include "eval/metric_table.h"
+#include "eval/trajectory_metrics.h"
 
 namespace pb::eval {
 namespace {
@@ -121,17 +122,12 @@ Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut
   return t;
 }
 
-Tally ScoreFrames(const pipeline::PipelineResult& result) {
-  Tally t;
-  t.counts["frames"] = double(result.frame_use.size());
-  t.counts["frames_used"] =
-      double(std::count(result.frame_use.begin(), result.frame_use.end(), pipeline::FrameUse::kUsed));
-  return t;
-}
-
 Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params) {
-  Tally t = ScoreCuts(outcome.truth, outcome.result.cuts, params);
-  t.Add(ScoreFrames(outcome.result));
+  const pipeline::PipelineResult& r = outcome.result;
+  Tally t = ScoreCuts(outcome.truth, r.cuts, params);
+  t.Add(ScorePoses(outcome.X_WC_true, r.poses, r.frame_use));
+  t.counts["frames_used"] = double(std::count(r.frame_use.begin(), r.frame_use.end(), pipeline::FrameUse::kUsed));
+  t.counts["fused_points"] = double(r.cloud.size());
   return t;
 }
 

@@ -48,15 +48,13 @@ struct EpisodeOutcome {
   const pipeline::PipelineResult& result;
 };
 
-// Every tally of an episode (the cut tallies below, and any other scorer's).
+// Every tally of an episode: the cut tallies below, the pose and frame
+// tallies (trajectory_metrics.h), fused frames and points.
 Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params);
 
 // The cut tallies: proposed cuts matched to the truth's at each gate.
 Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
                 const EvalParams& params);
-
-// The frame tallies: frames given, frames the pipeline fused.
-Tally ScoreFrames(const pipeline::PipelineResult& result);
 
 // Tally key of the matches at a gate: "tp_10mm".
 std::string MatchesAtGate(double gate_mm);

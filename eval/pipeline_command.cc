@@ -7,6 +7,7 @@
 #include "core/file_io.h"
 #include "core/semantic_cloud.h"
 #include "core/staged_dir.h"
+#include "core/tum.h"
 #include "pipeline/dataset_reader.h"
 
 namespace pb::eval {
@@ -87,6 +88,11 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   WriteFileAtomic(staged.path() / "cuts.json", DumpJson(cuts));
   WriteSemanticPly(staged.path() / "cloud.ply", result.cloud);
   WriteFileAtomic(staged.path() / "organs.json", DumpJson(OrgansJson(result)));
+  // The poses the frames were placed with, for TUM-format tools.
+  std::vector<StampedPose> used;
+  for (size_t k = 0; k < result.poses.size(); ++k) used.push_back({stream.frames[k].timestamp, result.poses[k]});
+  WriteTumPoses(staged.path() / "poses.txt", used, "poses the pipeline used (registration " +
+                                                       config.pipeline.registration.method + ")");
   Json timings = Json::object();
   timings["schema"] = "prunebench.timings/1";
   timings["frames"] = stream.frames.size();

@@ -7,6 +7,7 @@
 //   DIR/cloud.ply           the fused semantic cloud
 //   DIR/organs.json         the estimated organ graph, regions and instances
 //   DIR/timings.json        reading and per-stage wall times
+//   DIR/poses.txt           the poses the pipeline placed each frame with (TUM)
 //   DIR/config.resolved.yaml  the pipeline parameters used
 // Overrides take the dotted paths of an experiment: `pipeline.fusion.*`,
 // `pipeline.cluster.*`, ..., and the pruning rules under `rules.`

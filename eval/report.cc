@@ -139,7 +139,7 @@ std::string HeadlineTable(const Metrics& m) {
   // The headline metrics, then the counts.
   std::vector<const MetricDef*> rows = Headline();
   for (const MetricDef& def : MetricTable())
-    if (def.better == Better::kNeither) rows.push_back(&def);
+    if (def.unit == "count") rows.push_back(&def);
   for (const MetricDef* def : rows) {
     std::snprintf(line, sizeof(line), "  %-24s %10s\n", def->name.c_str(),
                   Cell(Get(m, def->name), def->digits()).c_str());

@@ -105,7 +105,17 @@ TEST_F(RenderPipelineCli, PipelineOnTheDatasetWritesCutsCloudOrgansAndTimings) {
   const pb::Json timings = pb::ReadJsonFile(Out("pipe") + "/timings.json");
   EXPECT_EQ(timings["frames"], 15);
   EXPECT_TRUE(timings["stages_s"].contains("fusion"));
+  EXPECT_TRUE(timings["stages_s"].contains("registration"));
   EXPECT_GT(fs::file_size(Out("pipe") + "/cloud.ply"), 1000u);
+  // The poses the frames were placed with, in TUM format: without
+  // registration, the reported ones.
+  const auto used = pb::ReadTumPoses(Out("pipe") + "/poses.txt");
+  const auto reported = pb::ReadTumPoses(Dataset() / "odometry.txt");
+  ASSERT_EQ(used.size(), reported.size());
+  for (size_t k = 0; k < used.size(); ++k) {
+    EXPECT_NEAR(used[k].t, reported[k].t, 1e-6);
+    EXPECT_LT((used[k].X_WC.matrix() - reported[k].X_WC.matrix()).norm(), 1e-9) << k;
+  }
   // The results score against the dataset's truth.
   const Result e = Prunebench("eval --truth " + (Dataset() / "truth" / "plant.json").string() + " --pred " +
                        Out("pipe") + "/cuts.json");
