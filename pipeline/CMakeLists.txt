@@ -6,6 +6,10 @@
 add_library(prunebench_pipeline
   axis_frames.cc backproject.cc branch_tracing.cc circle_fit.cc clustering.cc crop_paths.cc crossings.cc
   neighbors.cc organ_graph.cc petioles.cc pipeline.cc registration.cc tube_fit.cc voxel_fusion.cc wood_tree.cc)
+# Ceres optimises the registration's pose graph; its headers stay in pose_graph.cc.
+find_package(Ceres REQUIRED)
+target_sources(prunebench_pipeline PRIVATE pose_graph.cc)
+target_link_libraries(prunebench_pipeline PRIVATE Ceres::ceres)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).

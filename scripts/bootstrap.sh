@@ -8,6 +8,8 @@ PACKAGES=(
   libeigen3-dev libopencv-dev libpcl-dev libosmesa6-dev libembree-dev
   libbullet-dev libmujoco-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  # Ceres: the pose graph of the registration stage (pipeline/pose_graph.cc).
+  libceres-dev
   # PCL's VTK config needs MPI's C bindings (REFERENCE.md section 7); the
   # project enables C so that VTK finds them. libpcl-dev pulls this in, but
   # name it so a trimmed install cannot drop it.
