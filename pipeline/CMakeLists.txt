@@ -1,12 +1,17 @@
 # The pipeline links only core and the agronomy rules: it never sees truth.
-# No PCL: every neighbour query here has a fixed radius on a voxelised cloud,
-# which a hashed grid (neighbors.h) answers faster than a kd-tree, and the
-# thin-branch geometry (tube_fit.h, circle_fit.h) is our own for the reasons
-# given there.
+# PCL for registration only, inside registration.cc (ICP and its normals).
+# Everywhere else every neighbour query has a fixed radius on a voxelised
+# cloud, which a hashed grid (neighbors.h) answers faster than a kd-tree, and
+# the thin-branch geometry (tube_fit.h, circle_fit.h) is our own for the
+# reasons given there.
 add_library(prunebench_pipeline
   axis_frames.cc backproject.cc branch_tracing.cc circle_fit.cc clustering.cc crop_paths.cc crossings.cc
   neighbors.cc organ_graph.cc petioles.cc pipeline.cc registration.cc tube_fit.cc voxel_fusion.cc wood_tree.cc)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration)
+target_include_directories(prunebench_pipeline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(prunebench_pipeline PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(prunebench_pipeline PRIVATE pcl_common pcl_kdtree pcl_search pcl_features pcl_registration)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).
 target_sources(prunebench_pipeline PRIVATE dataset_reader.cc)

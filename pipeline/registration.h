@@ -18,14 +18,44 @@
 namespace pb::pipeline {
 
 struct RegistrationParams {
-  // none: every frame at its reported pose.
+  // none: every frame at its reported pose. frame_to_frame: the pepper
+  // paper's refinement, each frame's cloud aligned by ICP to the last used
+  // frame's, starting from the reported relative motion.
   std::string method = "none";
+  double voxel_size = 0.002;                   // m; clouds are averaged per voxel before ICP
+  double max_correspondence_distance = 0.005;  // m; farther point pairs are not matched
+  int max_iterations = 30;                     // ICP iterations per frame
+  std::string objective = "point_to_plane";    // what ICP minimises
+  double normal_radius = 0.006;                // m; neighbourhood of a point-to-plane normal
+  // Share of the source points with a target point within
+  // max_correspondence_distance after alignment, as the papers define
+  // fitness (not PCL's getFitnessScore, a mean squared distance).
+  double fitness_threshold = 0.5;
+  double max_correction_m = 0.05;    // m; a larger ICP correction of the reported motion is rejected
+  double max_correction_deg = 10.0;  // deg; ... and a larger turn
 
   template <class A>
   void Visit(A& a) {
-    a("method", method, "pose registration of the frames: none (the reported poses as they are)",
-      Choices{"none"});
+    a("method", method,
+      "pose registration of the frames: none (the reported poses as they are) or frame_to_frame "
+      "(ICP of each frame to the last used one)",
+      Choices{"none", "frame_to_frame"});
+    a("voxel_size", voxel_size, "frame_to_frame: voxel edge the clouds are reduced to before ICP (m)",
+      Range{0.0002, 0.05});
+    a("max_correspondence_distance", max_correspondence_distance,
+      "frame_to_frame: farthest point pair ICP matches (m)", Range{0.0002, 0.2});
+    a("max_iterations", max_iterations, "frame_to_frame: ICP iterations per frame", Range{1, 1000});
+    a("objective", objective, "frame_to_frame: ICP objective", Choices{"point_to_point", "point_to_plane", "gicp"});
+    a("normal_radius", normal_radius, "frame_to_frame: radius of the point-to-plane normals (m)",
+      Range{0.0005, 0.1});
+    a("fitness_threshold", fitness_threshold,
+      "frame_to_frame: least share of a frame's points matched after ICP, else not matched", Range{0.0, 1.0});
+    a("max_correction_m", max_correction_m,
+      "frame_to_frame: largest ICP correction of the reported motion (m), else discarded", Range{0.0, 1.0});
+    a("max_correction_deg", max_correction_deg,
+      "frame_to_frame: largest ICP correction of the reported turn (deg), else discarded", Range{0.0, 180.0});
   }
+  void Validate() const;
 };
 
 // What became of a frame.
