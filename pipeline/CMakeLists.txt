@@ -13,5 +13,8 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registra
 target_include_directories(prunebench_pipeline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(prunebench_pipeline PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(prunebench_pipeline PRIVATE pcl_common pcl_kdtree pcl_search pcl_features pcl_registration)
+# GCC 12 at -O3 reports -Warray-bounds inside Eigen as PCL's point-to-plane
+# estimation instantiates it (a false positive in system headers).
+set_source_files_properties(registration.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 # Datasets on disk: reads only what a robot records (dataset_reader.h).
 target_sources(prunebench_pipeline PRIVATE dataset_reader.cc)
