@@ -78,7 +78,7 @@ TEST_P(FrameToFrame, RealignsAViewReportedOffByAKnownMotion) {
 // point_to_point is left out: from this start it stops in a local minimum
 // 1.4 mm and 0.26 degrees off (its nearest-neighbour pairs slide along the
 // canes), outside the tolerance here.
-INSTANTIATE_TEST_SUITE_P(Objectives, FrameToFrame, ::testing::Values("point_to_plane"));
+INSTANTIATE_TEST_SUITE_P(Objectives, FrameToFrame, ::testing::Values("point_to_plane", "gicp"));
 
 // A frame of another object (a cane 15 cm from the camera, in front of the
 // region) has nothing in common with the one before: not matched, kept at
