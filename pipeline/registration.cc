@@ -210,29 +210,45 @@ struct Target {
   }
 };
 
+// A frame kept by the frame-to-frame pass, for the pose graph.
+struct KeptFrame {
+  size_t k = 0;
+  std::unique_ptr<Target> target;
+};
+
 // Each frame aligned to the last used one. Poses are camera-to-world (X_WC);
 // R_k is frame k's reported pose. For frame k after the last used frame l:
 //   X_ClCk_init = R_l^-1 * R_k           (reported relative motion)
 //   X_ClCk      = T_icp * X_ClCk_init    (T_icp: ICP's correction, in Cl)
 //   X_WC[k]     = X_WC[l] * X_ClCk
 // A frame that is not used keeps X_WC[l] * X_ClCk_init and is not fused.
+// With `kept`, the used frames and their reduced clouds are kept and each
+// alignment becomes an edge between them in `edges` (vertex = index in kept).
 Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud_of,
-                          const RegistrationParams& params) {
+                          const RegistrationParams& params, std::vector<KeptFrame>* kept = nullptr,
+                          std::vector<PoseGraphEdge>* edges = nullptr) {
   Registration out;
   const size_t n = stream.frames.size();
   out.X_WC.resize(n);
   out.use.resize(n);
   std::optional<size_t> last;
   std::unique_ptr<Target> target;
+  auto keep = [&](size_t k, std::unique_ptr<Target> t, const Pose* X_ClCk) {
+    if (kept) {
+      if (X_ClCk && !kept->empty())
+        edges->push_back({int(kept->size() - 1), int(kept->size()), *X_ClCk, params.edge_sigma_m,
+                          params.edge_sigma_deg * M_PI / 180.0});
+      kept->push_back({k, std::make_unique<Target>(t->cloud)});
+    }
+    last = k;
+    target = std::move(t);
+  };
   for (size_t k = 0; k < n; ++k) {
     const SensorFrame& frame = stream.frames[k];
     if (!last) {
       out.X_WC[k] = frame.X_WC;
       out.use[k] = frame.depth.empty() ? FrameUse::kNoDepth : FrameUse::kUsed;
-      if (!frame.depth.empty()) {
-        last = k;
-        target = std::make_unique<Target>(PrepareCloud(cloud_of(k), params));
-      }
+      if (!frame.depth.empty()) keep(k, std::make_unique<Target>(PrepareCloud(cloud_of(k), params)), nullptr);
       continue;
     }
     const Pose X_ClCk_init = stream.frames[*last].X_WC.inverse() * frame.X_WC;
@@ -241,19 +257,58 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
       out.use[k] = FrameUse::kNoDepth;
       continue;
     }
-    IcpCloud source = PrepareCloud(cloud_of(k), params);
+    auto source = std::make_unique<Target>(PrepareCloud(cloud_of(k), params));
     // Nothing to align to (the last used frame saw almost no plant): this
     // frame is taken at its chained pose and becomes the reference.
     if (target->cloud.p_C.size() < kMinPoints) {
       out.use[k] = FrameUse::kUsed;
-    } else {
-      const Alignment a = AlignFrames(source, target->cloud, target->tree, X_ClCk_init, params);
-      out.use[k] = a.use;
-      if (a.use != FrameUse::kUsed) continue;
-      out.X_WC[k] = out.X_WC[*last] * a.X_target_source;
+      keep(k, std::move(source), &X_ClCk_init);
+      continue;
     }
-    last = k;
-    target = std::make_unique<Target>(std::move(source));
+    const Alignment a = AlignFrames(source->cloud, target->cloud, target->tree, X_ClCk_init, params);
+    out.use[k] = a.use;
+    if (a.use != FrameUse::kUsed) continue;
+    out.X_WC[k] = out.X_WC[*last] * a.X_target_source;
+    keep(k, std::move(source), &a.X_target_source);
+  }
+  return out;
+}
+
+// VINUM's registration: the frame-to-frame pass with its gates, loop
+// closures between kept frames up to loop_closure_window kept frames apart
+// whose cameras are within loop_closure_distance_m, and the pose graph of
+// the kept frames. Frames that were not kept follow the kept frame before
+// them.
+Registration PoseGraphRegistration(const SensorStream& stream, const CameraCloudOf& cloud_of,
+                                   const RegistrationParams& params) {
+  std::vector<KeptFrame> kept;
+  std::vector<PoseGraphEdge> edges;
+  Registration out = FrameToFrame(stream, cloud_of, params, &kept, &edges);
+  if (kept.size() < 3) return out;
+  std::vector<Pose> initial;
+  for (const KeptFrame& f : kept) initial.push_back(out.X_WC[f.k]);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    for (size_t j = i >= size_t(params.loop_closure_window) ? i - size_t(params.loop_closure_window) : 0;
+         j + 1 < i; ++j) {
+      const Pose X_CjCi = initial[j].inverse() * initial[i];
+      if (X_CjCi.translation().norm() > params.loop_closure_distance_m) continue;
+      const Target& target = *kept[j].target;
+      if (target.cloud.p_C.size() < kMinPoints) continue;
+      const Alignment a = AlignFrames(kept[i].target->cloud, target.cloud, target.tree, X_CjCi, params);
+      if (a.use != FrameUse::kUsed) continue;
+      edges.push_back({int(j), int(i), a.X_target_source, params.edge_sigma_m,
+                       params.edge_sigma_deg * M_PI / 180.0});
+    }
+  }
+  const PoseGraphResult graph = OptimizePoseGraph(initial, edges, params.pose_graph);
+  if (!graph.usable) return out;  // the frame-to-frame poses stand
+  const std::vector<Pose> before = out.X_WC;
+  size_t i = 0;
+  for (size_t k = 0; k < out.X_WC.size(); ++k) {
+    while (i + 1 < kept.size() && kept[i + 1].k <= k) ++i;
+    if (kept[i].k > k) continue;  // before the first kept frame
+    const size_t l = kept[i].k;
+    out.X_WC[k] = graph.X_WC[i] * (before[l].inverse() * before[k]);
   }
   return out;
 }
@@ -263,6 +318,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
 Registration RegisterFrames(const SensorStream& stream, const CameraCloudOf& cloud_of,
                             const RegistrationParams& params) {
   if (params.method == "frame_to_frame") return FrameToFrame(stream, cloud_of, params);
+  if (params.method == "pose_graph") return PoseGraphRegistration(stream, cloud_of, params);
   PB_CHECK(params.method == "none", "registration method '" + params.method + "' is not implemented");
   Registration out;
   out.X_WC.reserve(stream.frames.size());

@@ -14,13 +14,16 @@
 #include "core/geometry.h"
 #include "core/sensor_stream.h"
 #include "pipeline/backproject.h"
+#include "pipeline/pose_graph.h"
 
 namespace pb::pipeline {
 
 struct RegistrationParams {
   // none: every frame at its reported pose. frame_to_frame: the pepper
   // paper's refinement, each frame's cloud aligned by ICP to the last used
-  // frame's, starting from the reported relative motion.
+  // frame's, starting from the reported relative motion. pose_graph: VINUM,
+  // the same alignments with their gates plus loop closures between kept
+  // frames, optimised as a pose graph.
   std::string method = "none";
   double voxel_size = 0.002;                   // m; clouds are averaged per voxel before ICP
   double max_correspondence_distance = 0.005;  // m; farther point pairs are not matched
@@ -33,27 +36,43 @@ struct RegistrationParams {
   double fitness_threshold = 0.5;
   double max_correction_m = 0.05;    // m; a larger ICP correction of the reported motion is rejected
   double max_correction_deg = 10.0;  // deg; ... and a larger turn
+  // pose_graph: a kept frame is also aligned to the kept frames up to this
+  // many kept frames before it whose cameras are within the distance.
+  int loop_closure_window = 5;
+  double loop_closure_distance_m = 0.15;
+  double edge_sigma_m = 0.001;    // m; standard deviation of an ICP edge's translation
+  double edge_sigma_deg = 0.2;    // deg; ... and of its rotation
+  PoseGraphParams pose_graph;
 
   template <class A>
   void Visit(A& a) {
     a("method", method,
       "pose registration of the frames: none (the reported poses as they are) or frame_to_frame "
-      "(ICP of each frame to the last used one)",
-      Choices{"none", "frame_to_frame"});
-    a("voxel_size", voxel_size, "frame_to_frame: voxel edge the clouds are reduced to before ICP (m)",
+      "(ICP of each frame to the last used one) or pose_graph (those alignments with loop closures, optimised)",
+      Choices{"none", "frame_to_frame", "pose_graph"});
+    a("voxel_size", voxel_size, "ICP (frame_to_frame, pose_graph): voxel edge the clouds are reduced to before ICP (m)",
       Range{0.0002, 0.05});
     a("max_correspondence_distance", max_correspondence_distance,
-      "frame_to_frame: farthest point pair ICP matches (m)", Range{0.0002, 0.2});
-    a("max_iterations", max_iterations, "frame_to_frame: ICP iterations per frame", Range{1, 1000});
-    a("objective", objective, "frame_to_frame: ICP objective", Choices{"point_to_point", "point_to_plane", "gicp"});
-    a("normal_radius", normal_radius, "frame_to_frame: radius of the point-to-plane normals (m)",
+      "ICP (frame_to_frame, pose_graph): farthest point pair ICP matches (m)", Range{0.0002, 0.2});
+    a("max_iterations", max_iterations, "ICP (frame_to_frame, pose_graph): ICP iterations per frame", Range{1, 1000});
+    a("objective", objective, "ICP (frame_to_frame, pose_graph): ICP objective", Choices{"point_to_point", "point_to_plane", "gicp"});
+    a("normal_radius", normal_radius, "ICP (frame_to_frame, pose_graph): radius of the point-to-plane normals (m)",
       Range{0.0005, 0.1});
     a("fitness_threshold", fitness_threshold,
-      "frame_to_frame: least share of a frame's points matched after ICP, else not matched", Range{0.0, 1.0});
+      "ICP (frame_to_frame, pose_graph): least share of a frame's points matched after ICP, else not matched", Range{0.0, 1.0});
     a("max_correction_m", max_correction_m,
-      "frame_to_frame: largest ICP correction of the reported motion (m), else discarded", Range{0.0, 1.0});
+      "ICP (frame_to_frame, pose_graph): largest ICP correction of the reported motion (m), else discarded", Range{0.0, 1.0});
     a("max_correction_deg", max_correction_deg,
-      "frame_to_frame: largest ICP correction of the reported turn (deg), else discarded", Range{0.0, 180.0});
+      "ICP (frame_to_frame, pose_graph): largest ICP correction of the reported turn (deg), else discarded", Range{0.0, 180.0});
+    a("loop_closure_window", loop_closure_window,
+      "pose_graph: kept frames back that a kept frame is also aligned to (loop closures)", Range{2, 1000});
+    a("loop_closure_distance_m", loop_closure_distance_m,
+      "pose_graph: farthest camera distance of a loop-closure pair (m)", Range{0.0, 10.0});
+    a("edge_sigma_m", edge_sigma_m, "pose_graph: translation standard deviation of an ICP edge (m)",
+      Range{1e-5, 1.0});
+    a("edge_sigma_deg", edge_sigma_deg, "pose_graph: rotation standard deviation of an ICP edge (deg)",
+      Range{1e-4, 90.0});
+    a("pose_graph", pose_graph, "pose_graph: the optimiser");
   }
   void Validate() const;
 };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "core/error.h"
 #include "pipeline/pipeline.h"
@@ -153,6 +154,56 @@ TEST(RegistrationParams, BadValuesAreRejectedNamingTheKey) {
   msg = ErrorOf({"pipeline.registration.method=frame_to_frame", "pipeline.registration.normal_radius=0.001"});
   EXPECT_NE(msg.find("normal_radius (0.001) must be greater than voxel_size"), std::string::npos) << msg;
   EXPECT_EQ(ErrorOf({"pipeline.registration.method=frame_to_frame", "pipeline.registration.objective=gicp"}), "");
+}
+
+}  // namespace
+}  // namespace pb::pipeline
+
+namespace pb::pipeline {
+namespace {
+
+// An arc of views in front of the region whose reported poses drift by
+// 1 mm and 0.3 degrees more with every frame (odometry drift: 6.7 mm at
+// the end). The pose graph (frame-to-frame edges plus loop closures to the
+// frames before) places every frame within 1.5 mm and 0.2 degrees of the
+// truth; measured here 1.2 mm, frame_to_frame alone 1.15 mm.
+TEST(PoseGraphRegistration, RemovesOdometryDriftAlongAnArc) {
+  const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
+  SensorStream stream;
+  stream.camera = Camera();
+  std::vector<Pose> truth;
+  for (int k = 0; k < 7; ++k) {
+    const double a = (-24.0 + 8.0 * k) * kDeg;
+    truth.push_back(LookAt(kTarget + 0.4 * Vec3(std::sin(a), std::cos(a), 0.1), kTarget));
+    SensorFrame frame = testing::RenderFrame(region.scene, stream.camera, truth.back());
+    Pose drift = Pose::Identity();
+    drift.translate(Vec3(0.001 * k, 0.0005 * k, 0));
+    drift.rotate(Eigen::AngleAxisd(0.3 * k * kDeg, Vec3(0.2, 1, 0.1).normalized()));
+    frame.X_WC = truth.back() * drift;
+    frame.timestamp = k;
+    stream.frames.push_back(std::move(frame));
+  }
+  RegistrationParams params;
+  params.method = "pose_graph";
+  params.max_correspondence_distance = 0.01;
+  const Registration reg = RegisterFrames(stream, CloudsOf(stream), params);
+  params.method = "frame_to_frame";
+  const Registration chain = RegisterFrames(stream, CloudsOf(stream), params);
+  ASSERT_EQ(reg.X_WC.size(), truth.size());
+  double worst_none = 0, worst_chain = 0, worst_graph = 0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    SCOPED_TRACE("frame " + std::to_string(k));
+    EXPECT_EQ(reg.use[k], FrameUse::kUsed);
+    EXPECT_LT(RotationErrorDeg(reg.X_WC[k], truth[k]), 0.2);
+    worst_graph = std::max(worst_graph, TranslationError(reg.X_WC[k], truth[k]));
+    worst_chain = std::max(worst_chain, TranslationError(chain.X_WC[k], truth[k]));
+    worst_none = std::max(worst_none, TranslationError(stream.frames[k].X_WC, truth[k]));
+  }
+  std::cout << "worst position error: none " << worst_none * 1e3 << " mm, frame_to_frame " << worst_chain * 1e3
+            << " mm, pose_graph " << worst_graph * 1e3 << " mm\n";
+  EXPECT_LT(worst_graph, 0.0015);
+  EXPECT_LT(worst_graph, 0.25 * worst_none);
+  EXPECT_GT(worst_none, 0.005) << "the drift must be visible without registration";
 }
 
 }  // namespace
