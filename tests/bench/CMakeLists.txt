@@ -7,5 +7,8 @@ add_executable(bench_render render_bench.cc)
 target_link_libraries(bench_render PRIVATE prunebench::sim prunebench::plants benchmark::benchmark_main)
 add_executable(bench_pipeline fusion_bench.cc)
 target_link_libraries(bench_pipeline PRIVATE prunebench::pipeline benchmark::benchmark_main)
+# Registration on the pipeline tests' synthetic spur region.
+add_executable(bench_registration registration_bench.cc ${PROJECT_SOURCE_DIR}/tests/pipeline/synthetic.cc)
+target_link_libraries(bench_registration PRIVATE prunebench::pipeline benchmark::benchmark_main)
 add_executable(bench_mujoco mujoco_bench.cc)
 target_link_libraries(bench_mujoco PRIVATE prunebench::sim prunebench::plants benchmark::benchmark)
