@@ -114,6 +114,30 @@ TEST(FrameToFrameNoOverlap, IsNotMatchedAndNotFused) {
   }
 }
 
+// A correction larger than the limits is rejected: the frame is discarded,
+// keeps its reported motion and is not fused (VINUM drops frames whose
+// transform is too large).
+TEST(FrameToFrameCorrectionLimit, ATooLargeCorrectionIsDiscarded) {
+  const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
+  const SensorStream stream = SameViewReportedOff(region.scene);
+  for (const char* limit : {"translation", "rotation"}) {
+    SCOPED_TRACE(limit);
+    RegistrationParams params;
+    params.method = "frame_to_frame";
+    params.max_correspondence_distance = 0.02;
+    params.max_iterations = 100;
+    // The needed correction is 10 mm and 3 degrees.
+    if (std::string(limit) == "translation") params.max_correction_m = 0.005;
+    else params.max_correction_deg = 1.0;
+    const Registration reg = RegisterFrames(stream, CloudsOf(stream), params);
+    ASSERT_EQ(reg.use.size(), 2u);
+    EXPECT_EQ(reg.use[0], FrameUse::kUsed);
+    EXPECT_EQ(reg.use[1], FrameUse::kDiscarded);
+    EXPECT_LT((reg.X_WC[1].matrix() - stream.frames[1].X_WC.matrix()).norm(), 1e-9)
+        << "a discarded frame keeps its reported motion";
+  }
+}
+
 // method none: exactly the reported poses, whatever they are.
 TEST(RegisterFrames, NoneKeepsTheReportedPoses) {
   const testing::SpurRegion region = testing::MakeSpurRegion({0.0080});
