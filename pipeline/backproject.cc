@@ -126,7 +126,7 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
 }
 
 CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
-                                const BackprojectParams& params, bool filter) {
+                                const BackprojectParams& params, bool filter, bool plant_only) {
   CheckSizes(frame);
   const DepthImage filtered = filter ? FilterDepth(frame, params) : DepthImage{};
   const DepthImage& depth = filter ? filtered : frame.depth;
@@ -148,7 +148,7 @@ CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics
     const double y_over_z = (v - camera.cy) * inv_fy;
     for (int u = 0; u < depth.width; u += stride) {
       const float z = drow[u];
-      if (!(z > 0.0f && z <= max_depth) || !plant[lrow[u]]) continue;
+      if (!(z > 0.0f && z <= max_depth) || (plant_only && !plant[lrow[u]])) continue;
       // Pepper paper eq. 5.
       CameraPoint pt;
       pt.p_C = Vec3((u - camera.cx) * inv_fx * z, y_over_z * z, z);

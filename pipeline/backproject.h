@@ -79,8 +79,10 @@ using CameraCloud = std::vector<CameraPoint>;
 // Points of plant classes only, in the camera frame: the pipeline's first
 // stage, before registration decides the pose each frame is placed with.
 // With `filter` the depth is first passed through FilterDepth.
+// With `plant_only` false every pixel with valid depth is taken, whatever
+// its label (registration on the whole view).
 CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
-                                const BackprojectParams& params, bool filter = false);
+                                const BackprojectParams& params, bool filter = false, bool plant_only = true);
 
 // A camera-frame cloud placed in the world by X_WC.
 SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC);

@@ -67,10 +67,16 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
     return BackprojectToCamera(stream.frames[k], stream.camera, params.backproject, filter);
   };
 
+  // Registration aligns the plant's points (VINUM masks depth by the
+  // segmentation) or, with points: all, every valid depth pixel.
+  const bool plant_only = params.registration.points == "plant";
+  auto registration_cloud_of = [&](size_t k) {
+    return BackprojectToCamera(stream.frames[k], stream.camera, params.backproject, filter, plant_only);
+  };
   Registration registration;
   {
     ScopedStageTimer t(result.timings_s, "registration");
-    registration = RegisterFrames(stream, cloud_of, params.registration);
+    registration = RegisterFrames(stream, registration_cloud_of, params.registration);
   }
 
   VoxelFusion fusion(params.fusion);

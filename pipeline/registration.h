@@ -25,6 +25,9 @@ struct RegistrationParams {
   // the same alignments with their gates plus loop closures between kept
   // frames, optimised as a pose graph.
   std::string method = "none";
+  // Which points ICP aligns: plant (the plant classes, as VINUM masks the
+  // depth by the segmentation) or all (every pixel with valid depth).
+  std::string points = "plant";
   double voxel_size = 0.002;                   // m; clouds are averaged per voxel before ICP
   double max_correspondence_distance = 0.005;  // m; farther point pairs are not matched
   int max_iterations = 30;                     // ICP iterations per frame
@@ -50,6 +53,8 @@ struct RegistrationParams {
       "pose registration of the frames: none (the reported poses as they are) or frame_to_frame "
       "(ICP of each frame to the last used one) or pose_graph (those alignments with loop closures, optimised)",
       Choices{"none", "frame_to_frame", "pose_graph"});
+    a("points", points, "ICP (frame_to_frame, pose_graph): the points aligned: plant classes or all valid depth",
+      Choices{"plant", "all"});
     a("voxel_size", voxel_size, "ICP (frame_to_frame, pose_graph): voxel edge the clouds are reduced to before ICP (m)",
       Range{0.0002, 0.05});
     a("max_correspondence_distance", max_correspondence_distance,

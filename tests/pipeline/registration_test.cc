@@ -138,6 +138,27 @@ TEST(FrameToFrameCorrectionLimit, ATooLargeCorrectionIsDiscarded) {
   }
 }
 
+// points: all aligns every valid depth pixel (here the wire under the
+// cordon too), and still puts the view back.
+TEST(FrameToFrameAllPoints, AlignsEveryValidPixel) {
+  const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
+  const SensorStream stream = SameViewReportedOff(region.scene);
+  const CameraCloud plant = BackprojectToCamera(stream.frames[0], stream.camera, {});
+  const CameraCloud all = BackprojectToCamera(stream.frames[0], stream.camera, {}, false, /*plant_only=*/false);
+  EXPECT_GT(all.size(), plant.size());
+  EXPECT_TRUE(std::any_of(all.begin(), all.end(),
+                          [](const CameraPoint& p) { return p.cls == ToId(SemanticClass::kWire); }));
+  PipelineParams params;
+  params.registration.method = "frame_to_frame";
+  params.registration.points = "all";
+  params.registration.max_correspondence_distance = 0.02;
+  params.registration.max_iterations = 100;
+  const PipelineResult result = RunPipeline(stream, params, {});
+  ASSERT_EQ(result.frame_use[1], FrameUse::kUsed);
+  EXPECT_LT(TranslationError(result.poses[1], FrontView()), 0.0005);
+  EXPECT_LT(RotationErrorDeg(result.poses[1], FrontView()), 0.1);
+}
+
 // method none: exactly the reported poses, whatever they are.
 TEST(RegisterFrames, NoneKeepsTheReportedPoses) {
   const testing::SpurRegion region = testing::MakeSpurRegion({0.0080});
