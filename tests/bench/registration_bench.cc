@@ -15,41 +15,15 @@
 namespace pb::pipeline {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-struct Scan {
-  SensorStream stream;
-  std::vector<Pose> truth;
-};
-
-const Scan& DriftingArc() {
-  static const Scan scan = [] {
-    Scan s;
-    const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
-    s.stream.camera.width = 640;
-    s.stream.camera.height = 480;
-    s.stream.camera.fx = s.stream.camera.fy = 570;
-    s.stream.camera.cx = 319.5;
-    s.stream.camera.cy = 239.5;
-    const Vec3 target(0, 0, 1.06);
-    for (int k = 0; k < 7; ++k) {
-      const double a = (-24.0 + 8.0 * k) * kDeg;
-      s.truth.push_back(LookAt(target + 0.4 * Vec3(std::sin(a), std::cos(a), 0.1), target));
-      SensorFrame frame = testing::RenderFrame(region.scene, s.stream.camera, s.truth.back());
-      Pose drift = Pose::Identity();
-      drift.translate(Vec3(0.001 * k, 0.0005 * k, 0));
-      drift.rotate(Eigen::AngleAxisd(0.3 * k * kDeg, Vec3(0.2, 1, 0.1).normalized()));
-      frame.X_WC = s.truth.back() * drift;
-      s.stream.frames.push_back(std::move(frame));
-    }
-    return s;
-  }();
+const testing::DriftingScan& DriftingArc() {
+  static const testing::DriftingScan scan =
+      testing::MakeDriftingArc(testing::MakeSpurRegion({0.0080, 0.0064, 0.0092}).scene, Vec3(0, 0, 1.06));
   return scan;
 }
 
 void BM_Registration(benchmark::State& state, const std::string& method, const std::string& objective,
                      double voxel) {
-  const Scan& scan = DriftingArc();
+  const testing::DriftingScan& scan = DriftingArc();
   RegistrationParams params;
   params.method = method;
   params.objective = objective;

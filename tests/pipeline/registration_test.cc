@@ -15,15 +15,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-CameraIntrinsics Camera() {
-  CameraIntrinsics camera;
-  camera.width = 640;
-  camera.height = 480;
-  camera.fx = camera.fy = 570;
-  camera.cx = 319.5;
-  camera.cy = 239.5;
-  return camera;
-}
 
 // The spur region seen from the +y side at 0.4 m.
 const Vec3 kTarget(0, 0, 1.06);
@@ -40,7 +31,7 @@ double RotationErrorDeg(const Pose& a, const Pose& b) { return RotationAngle(a.l
 // (turned about the point it looks at). Registration puts it back.
 SensorStream SameViewReportedOff(const testing::Scene& scene) {
   SensorStream stream;
-  stream.camera = Camera();
+  stream.camera = testing::VgaCamera();
   const Pose X_WC = FrontView();
   stream.frames.push_back(testing::RenderFrame(scene, stream.camera, X_WC));
   SensorFrame moved = testing::RenderFrame(scene, stream.camera, X_WC);
@@ -90,7 +81,7 @@ TEST(FrameToFrameNoOverlap, IsNotMatchedAndNotFused) {
   const Vec3 a(-0.05, 0.25, 1.05), b(0.05, 0.25, 1.08);
   stray.tubes.push_back({{a, b}, 0.005, SemanticClass::kCane});
   SensorStream stream;
-  stream.camera = Camera();
+  stream.camera = testing::VgaCamera();
   const Pose X_WC = FrontView();
   stream.frames.push_back(testing::RenderFrame(region.scene, stream.camera, X_WC));
   stream.frames.push_back(testing::RenderFrame(stray, stream.camera, X_WC));
@@ -214,20 +205,9 @@ namespace {
 // truth; measured here 1.2 mm, frame_to_frame alone 1.15 mm.
 TEST(PoseGraphRegistration, RemovesOdometryDriftAlongAnArc) {
   const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
-  SensorStream stream;
-  stream.camera = Camera();
-  std::vector<Pose> truth;
-  for (int k = 0; k < 7; ++k) {
-    const double a = (-24.0 + 8.0 * k) * kDeg;
-    truth.push_back(LookAt(kTarget + 0.4 * Vec3(std::sin(a), std::cos(a), 0.1), kTarget));
-    SensorFrame frame = testing::RenderFrame(region.scene, stream.camera, truth.back());
-    Pose drift = Pose::Identity();
-    drift.translate(Vec3(0.001 * k, 0.0005 * k, 0));
-    drift.rotate(Eigen::AngleAxisd(0.3 * k * kDeg, Vec3(0.2, 1, 0.1).normalized()));
-    frame.X_WC = truth.back() * drift;
-    frame.timestamp = k;
-    stream.frames.push_back(std::move(frame));
-  }
+  const testing::DriftingScan scan = testing::MakeDriftingArc(region.scene, kTarget);
+  const SensorStream& stream = scan.stream;
+  const std::vector<Pose>& truth = scan.truth;
   RegistrationParams params;
   params.method = "pose_graph";
   params.max_correspondence_distance = 0.01;

@@ -397,4 +397,32 @@ void AddSensorErrors(const CameraIntrinsics& camera, const SensorErrors& errors,
   }
 }
 
+CameraIntrinsics VgaCamera() {
+  CameraIntrinsics camera;
+  camera.width = 640;
+  camera.height = 480;
+  camera.fx = camera.fy = 570;
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  return camera;
+}
+
+DriftingScan MakeDriftingArc(const Scene& scene, const Vec3& target) {
+  constexpr double kDeg = M_PI / 180.0;
+  DriftingScan s;
+  s.stream.camera = VgaCamera();
+  for (int k = 0; k < 7; ++k) {
+    const double a = (-24.0 + 8.0 * k) * kDeg;
+    s.truth.push_back(LookAt(target + 0.4 * Vec3(std::sin(a), std::cos(a), 0.1), target));
+    SensorFrame frame = RenderFrame(scene, s.stream.camera, s.truth.back());
+    Pose drift = Pose::Identity();
+    drift.translate(Vec3(0.001 * k, 0.0005 * k, 0));
+    drift.rotate(Eigen::AngleAxisd(0.3 * k * kDeg, Vec3(0.2, 1, 0.1).normalized()));
+    frame.X_WC = s.truth.back() * drift;
+    frame.timestamp = k;
+    s.stream.frames.push_back(std::move(frame));
+  }
+  return s;
+}
+
 }  // namespace pb::pipeline::testing

@@ -103,6 +103,18 @@ SemanticCloud SampleFacing(const Scene& scene, const Vec3& eye, double spacing);
 // confidence 255 everywhere.
 SensorFrame RenderFrame(const Scene& scene, const CameraIntrinsics& camera, const Pose& X_WC);
 
+// The 640x480 camera of the pipeline tests: fx = fy = 570, centred.
+CameraIntrinsics VgaCamera();
+
+// Seven views of `scene` along an arc 0.4 m in front of `target`, 8 degrees
+// apart, whose reported poses drift 1 mm and 0.3 degrees more with every
+// frame (odometry drift, 6.7 mm at the end); the true poses beside them.
+struct DriftingScan {
+  SensorStream stream;
+  std::vector<Pose> truth;
+};
+DriftingScan MakeDriftingArc(const Scene& scene, const Vec3& target);
+
 // Errors of a real sensor and network put into a rendered frame, in the way
 // a ToF camera (REFERENCE.md section 2) and a segmentation network make
 // them. Same options and seed, same frame.
