@@ -8,6 +8,7 @@
 
 // PCL stays in this file: its headers are slow to compile and the public
 // headers expose only our types.
+#include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -317,6 +318,9 @@ Registration PoseGraphRegistration(const SensorStream& stream, const CameraCloud
 
 Registration RegisterFrames(const SensorStream& stream, const CameraCloudOf& cloud_of,
                             const RegistrationParams& params) {
+  // A failed alignment is recorded per frame (not matched, discarded); PCL's
+  // own console message for it would only repeat that on stderr.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   if (params.method == "frame_to_frame") return FrameToFrame(stream, cloud_of, params);
   if (params.method == "pose_graph") return PoseGraphRegistration(stream, cloud_of, params);
   PB_CHECK(params.method == "none", "registration method '" + params.method + "' is not implemented");
