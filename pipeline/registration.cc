@@ -214,7 +214,7 @@ struct Target {
 // A frame kept by the frame-to-frame pass, for the pose graph.
 struct KeptFrame {
   size_t k = 0;
-  std::unique_ptr<Target> target;
+  std::shared_ptr<const Target> target;  // shared with the frame-to-frame pass
 };
 
 // Each frame aligned to the last used one. Poses are camera-to-world (X_WC);
@@ -233,13 +233,13 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
   out.X_WC.resize(n);
   out.use.resize(n);
   std::optional<size_t> last;
-  std::unique_ptr<Target> target;
-  auto keep = [&](size_t k, std::unique_ptr<Target> t, const Pose* X_ClCk) {
+  std::shared_ptr<const Target> target;
+  auto keep = [&](size_t k, std::shared_ptr<const Target> t, const Pose* X_ClCk) {
     if (kept) {
       if (X_ClCk && !kept->empty())
         edges->push_back({int(kept->size() - 1), int(kept->size()), *X_ClCk, params.edge_sigma_m,
                           params.edge_sigma_deg * M_PI / 180.0});
-      kept->push_back({k, std::make_unique<Target>(t->cloud)});
+      kept->push_back({k, t});
     }
     last = k;
     target = std::move(t);
@@ -249,7 +249,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
     if (!last) {
       out.X_WC[k] = frame.X_WC;
       out.use[k] = frame.depth.empty() ? FrameUse::kNoDepth : FrameUse::kUsed;
-      if (!frame.depth.empty()) keep(k, std::make_unique<Target>(PrepareCloud(cloud_of(k), params)), nullptr);
+      if (!frame.depth.empty()) keep(k, std::make_shared<const Target>(PrepareCloud(cloud_of(k), params)), nullptr);
       continue;
     }
     const Pose X_ClCk_init = stream.frames[*last].X_WC.inverse() * frame.X_WC;
@@ -258,7 +258,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
       out.use[k] = FrameUse::kNoDepth;
       continue;
     }
-    auto source = std::make_unique<Target>(PrepareCloud(cloud_of(k), params));
+    auto source = std::make_shared<const Target>(PrepareCloud(cloud_of(k), params));
     // Nothing to align to (the last used frame saw almost no plant): this
     // frame is taken at its chained pose and becomes the reference.
     if (target->cloud.p_C.size() < kMinPoints) {
