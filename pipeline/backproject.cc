@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -125,11 +126,36 @@ DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params
   return out;
 }
 
+DepthChanges ChangesOf(const DepthImage& original, const DepthImage& filtered) {
+  PB_CHECK(original.width == filtered.width && original.height == filtered.height,
+           "filtered depth differs in size from the original");
+  DepthChanges out;
+  for (size_t i = 0; i < original.data.size(); ++i) {
+    // Bitwise, so that a NaN stays a NaN and -0 stays -0.
+    if (std::memcmp(&original.data[i], &filtered.data[i], sizeof(float)) == 0) continue;
+    out.pixel.push_back(uint32_t(i));
+    out.z.push_back(filtered.data[i]);
+  }
+  return out;
+}
+
+DepthImage ApplyChanges(const DepthImage& original, const DepthChanges& changes) {
+  DepthImage out = original;
+  for (size_t k = 0; k < changes.pixel.size(); ++k) out.data.at(changes.pixel[k]) = changes.z[k];
+  return out;
+}
+
 CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
                                 const BackprojectParams& params, bool filter, bool plant_only) {
+  if (!filter) return BackprojectDepth(frame, frame.depth, camera, params, plant_only);
+  return BackprojectDepth(frame, FilterDepth(frame, params), camera, params, plant_only);
+}
+
+CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, const CameraIntrinsics& camera,
+                             const BackprojectParams& params, bool plant_only) {
   CheckSizes(frame);
-  const DepthImage filtered = filter ? FilterDepth(frame, params) : DepthImage{};
-  const DepthImage& depth = filter ? filtered : frame.depth;
+  PB_CHECK(depth.width == frame.depth.width && depth.height == frame.depth.height,
+           "depth to back-project differs in size from the frame's");
   const LabelImage& labels = frame.segmentation;
   const ConfidenceImage& confidence = frame.confidence;
   // Without a confidence image every label counts as certain.

@@ -66,6 +66,16 @@ struct BackprojectParams {
 // sloping leaves and the sides of stems keep their slope.
 DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params);
 
+// A filtered depth image held as its differences from the frame's depth
+// (FilterDepth changes plant pixels only): a scan's filtered frames kept for
+// a second pass at a small share of the images' size.
+struct DepthChanges {
+  std::vector<uint32_t> pixel;  // row-major index
+  std::vector<float> z;         // the filtered depth there
+};
+DepthChanges ChangesOf(const DepthImage& original, const DepthImage& filtered);
+DepthImage ApplyChanges(const DepthImage& original, const DepthChanges& changes);
+
 // A point of a frame in its camera's optical frame. Kept in double so that
 // placing it in the world later gives the same float point as placing it
 // while back-projecting would.
@@ -83,6 +93,9 @@ using CameraCloud = std::vector<CameraPoint>;
 // its label (registration on the whole view).
 CameraCloud BackprojectToCamera(const SensorFrame& frame, const CameraIntrinsics& camera,
                                 const BackprojectParams& params, bool filter = false, bool plant_only = true);
+// The same with the depth to use given (the frame's own, or filtered).
+CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, const CameraIntrinsics& camera,
+                             const BackprojectParams& params, bool plant_only = true);
 
 // A camera-frame cloud placed in the world by X_WC.
 SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC);

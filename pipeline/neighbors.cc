@@ -31,8 +31,9 @@ PointGrid::PointGrid(const std::vector<Vec3f>& points, double cell)
     }
   }
   cell_begin_.push_back(uint32_t(keyed.size()));
-  index_.reserve(cell_key_.size() * 2);
-  for (uint32_t c = 0; c < cell_key_.size(); ++c) index_.emplace(cell_key_[c], c);
+  index_.Reset(cell_key_.size());
+  bool inserted = false;
+  for (uint32_t c = 0; c < cell_key_.size(); ++c) index_.Insert(cell_key_[c], c, &inserted);
   cell_of_point_.assign(points.size(), kNoCell);
   for (uint32_t c = 0; c + 1 < cell_begin_.size(); ++c)
     for (uint32_t k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) cell_of_point_[order_[k]] = c;
@@ -49,8 +50,8 @@ PointGrid::PointGrid(const std::vector<Vec3f>& points, double cell)
       for (int64_t dy = -1; dy <= 1; ++dy)
         for (int64_t dz = -1; dz <= 1; ++dz) {
           if (!CellInRange(cx + dx, cy + dy, cz + dz)) continue;
-          const auto it = index_.find(PackCell(cx + dx, cy + dy, cz + dz));
-          if (it != index_.end()) near_.push_back(it->second);
+          const uint32_t n = index_.Find(PackCell(cx + dx, cy + dy, cz + dz));
+          if (n != CellIndex::kNone) near_.push_back(n);
         }
     near_begin_.push_back(uint32_t(near_.size()));
   }

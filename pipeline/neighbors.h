@@ -41,6 +41,65 @@ inline void CellOf(const Vec3f& p, double inv_cell, int64_t* x, int64_t* y, int6
   *z = int64_t(std::floor(double(p.z()) * inv_cell));
 }
 
+// Cell key -> index, open addressing with linear probing, sized up front
+// for at most a given number of keys. A grid query looks up 27 cells; with
+// std::unordered_map those look-ups were most of the cost of a nearest-point
+// query (registration asks millions of them).
+class CellIndex {
+ public:
+  static constexpr uint32_t kNone = ~uint32_t{0};
+
+  // Empties the index and makes room for `max_keys` keys.
+  void Reset(size_t max_keys) {
+    size_t capacity = 16;
+    while (capacity < 2 * max_keys) capacity *= 2;
+    shift_ = 64;
+    for (size_t c = capacity; c > 1; c /= 2) --shift_;
+    mask_ = capacity - 1;
+    slots_.assign(capacity, Slot{kEmpty, kNone});
+    size_ = 0;
+    max_keys_ = max_keys;
+  }
+  // The index stored for `key`; if there is none, `value` is stored and
+  // returned with inserted = true.
+  uint32_t Insert(uint64_t key, uint32_t value, bool* inserted) {
+    size_t s = Home(key);
+    for (; slots_[s].key != kEmpty; s = (s + 1) & mask_)
+      if (slots_[s].key == key) {
+        *inserted = false;
+        return slots_[s].value;
+      }
+    PB_CHECK(size_ < max_keys_, "cell index is full");
+    slots_[s] = Slot{key, value};
+    ++size_;
+    *inserted = true;
+    return value;
+  }
+  // The index stored for `key`, or kNone.
+  uint32_t Find(uint64_t key) const {
+    if (slots_.empty()) return kNone;
+    for (size_t s = Home(key);; s = (s + 1) & mask_) {
+      if (slots_[s].key == key) return slots_[s].value;
+      if (slots_[s].key == kEmpty) return kNone;
+    }
+  }
+
+ private:
+  // PackCell uses 63 bits, so this is never a key.
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  struct Slot {
+    uint64_t key;
+    uint32_t value;
+  };
+  size_t Home(uint64_t key) const { return size_t((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask_; }
+
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  int shift_ = 60;
+  size_t size_ = 0;
+  size_t max_keys_ = 0;
+};
+
 // A grid over a fixed set of points. Queries return indices into that set,
 // which must outlive the grid (the grid keeps a pointer to it).
 class PointGrid {
@@ -69,14 +128,60 @@ class PointGrid {
       for (int64_t dy = -1; dy <= 1; ++dy)
         for (int64_t dz = -1; dz <= 1; ++dz) {
           if (!CellInRange(cx + dx, cy + dy, cz + dz)) continue;
-          const auto it = index_.find(PackCell(cx + dx, cy + dy, cz + dz));
-          if (it == index_.end()) continue;
-          for (uint32_t k = cell_begin_[it->second]; k < cell_begin_[it->second + 1]; ++k) {
+          const uint32_t c = index_.Find(PackCell(cx + dx, cy + dy, cz + dz));
+          if (c == CellIndex::kNone) continue;
+          for (uint32_t k = cell_begin_[c]; k < cell_begin_[c + 1]; ++k) {
             const uint32_t i = order_[k];
             const float d2 = ((*points_)[i] - q).squaredNorm();
             if (d2 <= r2) f(i, d2);
           }
         }
+  }
+
+  // The grid point nearest to q within `radius` (radius <= cell size), or
+  // -1; *d2 gets its squared distance. Ties go to the lower index, so the
+  // answer does not depend on the scan order. q's own cell is scanned
+  // first; a neighbouring cell is skipped when its box lies farther than the
+  // best point so far, which on a surface sampled much finer than the
+  // radius rules out most of the 26.
+  int Nearest(const Vec3f& q, double radius, float* d2_out) const {
+    PB_CHECK(radius <= cell_ * (1.0 + 1e-9), "query radius exceeds the grid cell");
+    int64_t c[3];
+    CellOf(q, inv_cell_, &c[0], &c[1], &c[2]);
+    // Distance from q to its cell's lower and upper face, per axis.
+    float below[3], above[3];
+    for (int a = 0; a < 3; ++a) {
+      below[a] = float(double(q[a]) - double(c[a]) * cell_);
+      above[a] = float(cell_) - below[a];
+    }
+    int best = -1;
+    float best_d2 = float(radius * radius);
+    auto scan = [&](int64_t x, int64_t y, int64_t z) {
+      if (!CellInRange(x, y, z)) return;
+      const uint32_t cell = index_.Find(PackCell(x, y, z));
+      if (cell == CellIndex::kNone) return;
+      for (uint32_t k = cell_begin_[cell]; k < cell_begin_[cell + 1]; ++k) {
+        const uint32_t i = order_[k];
+        const float d2 = ((*points_)[i] - q).squaredNorm();
+        if (d2 < best_d2 || (d2 == best_d2 && (best < 0 || int(i) < best))) best = int(i), best_d2 = d2;
+      }
+    };
+    scan(c[0], c[1], c[2]);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int d[3] = {dx, dy, dz};
+          float box2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const float gap = d[a] < 0 ? below[a] : d[a] > 0 ? above[a] : 0.0f;
+            box2 += gap * gap;
+          }
+          if (box2 > best_d2) continue;
+          scan(c[0] + dx, c[1] + dy, c[2] + dz);
+        }
+    *d2_out = best < 0 ? 0.0f : best_d2;
+    return best;
   }
 
   // Calls f(j, squared distance) for every point j != i within `radius`
@@ -134,7 +239,7 @@ class PointGrid {
   std::vector<uint32_t> order_;       // point indices sorted by cell key
   std::vector<uint32_t> cell_begin_;  // cell c holds order_[cell_begin_[c] .. cell_begin_[c+1])
   std::vector<uint64_t> cell_key_;    // key of cell c
-  std::unordered_map<uint64_t, uint32_t> index_;  // key -> cell
+  CellIndex index_;                   // key -> cell
   std::vector<uint32_t> cell_of_point_;  // cell of each point (kNoCell: out of range)
   // Non-empty cells among the 27 around cell c (c included):
   // near_[near_begin_[c] .. near_begin_[c+1]).

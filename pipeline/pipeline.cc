@@ -1,5 +1,7 @@
 #include "pipeline/pipeline.h"
 
+#include <optional>
+
 #include <array>
 
 #include "pipeline/crop_paths.h"
@@ -62,16 +64,28 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
                            const agronomy::PruningRules& rules) {
   PipelineResult result;
   const bool filter = FilterDepthFor(stream, params);
+  // With registration on, a frame is back-projected twice: its points for
+  // ICP first, then for fusion at the registered pose. The filtered depth of
+  // the first pass is kept (as its changes) for the second.
+  std::vector<std::optional<DepthChanges>> filtered(stream.frames.size());
+  auto depth_of = [&](size_t k) {
+    const SensorFrame& frame = stream.frames[k];
+    if (!filter) return frame.depth;
+    if (filtered[k]) return ApplyChanges(frame.depth, *filtered[k]);
+    DepthImage depth = FilterDepth(frame, params.backproject);
+    if (params.registration.method != "none") filtered[k] = ChangesOf(frame.depth, depth);
+    return depth;
+  };
   auto cloud_of = [&](size_t k) {
     ScopedStageTimer t(result.timings_s, "backproject");
-    return BackprojectToCamera(stream.frames[k], stream.camera, params.backproject, filter);
+    return BackprojectDepth(stream.frames[k], depth_of(k), stream.camera, params.backproject);
   };
 
   // Registration aligns the plant's points (VINUM masks depth by the
   // segmentation) or, with points: all, every valid depth pixel.
   const bool plant_only = params.registration.points == "plant";
   auto registration_cloud_of = [&](size_t k) {
-    return BackprojectToCamera(stream.frames[k], stream.camera, params.backproject, filter, plant_only);
+    return BackprojectDepth(stream.frames[k], depth_of(k), stream.camera, params.backproject, plant_only);
   };
   Registration registration;
   {

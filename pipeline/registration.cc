@@ -4,15 +4,14 @@
 #include <memory>
 #include <optional>
 #include <sstream>
-#include <unordered_map>
 
 // PCL stays in this file: its headers are slow to compile and the public
 // headers expose only our types.
+#include <Eigen/Eigenvalues>
 #include <pcl/console/print.h>
-#include <pcl/features/normal_3d.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/registration/correspondence_estimation.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
 #include <pcl/search/kdtree.h>
@@ -58,7 +57,8 @@ struct IcpCloud {
 // A hash map rather than pcl::VoxelGrid, whose int32 indices overflow on
 // large boxes (REFERENCE.md section 7).
 std::vector<Vec3> VoxelCentroids(const CameraCloud& cloud, double voxel) {
-  std::unordered_map<uint64_t, size_t> index;
+  CellIndex index;
+  index.Reset(cloud.size());
   std::vector<Vec3> sum;
   std::vector<int> count;
   const double inv = 1.0 / voxel;
@@ -67,10 +67,11 @@ std::vector<Vec3> VoxelCentroids(const CameraCloud& cloud, double voxel) {
     const int64_t y = int64_t(std::floor(p.p_C.y() * inv));
     const int64_t z = int64_t(std::floor(p.p_C.z() * inv));
     if (!CellInRange(x, y, z)) continue;
-    const auto [it, added] = index.try_emplace(PackCell(x, y, z), sum.size());
+    bool added = false;
+    const uint32_t v = index.Insert(PackCell(x, y, z), uint32_t(sum.size()), &added);
     if (added) sum.push_back(Vec3::Zero()), count.push_back(0);
-    sum[it->second] += p.p_C;
-    ++count[it->second];
+    sum[v] += p.p_C;
+    ++count[v];
   }
   for (size_t i = 0; i < sum.size(); ++i) sum[i] /= count[i];
   return sum;
@@ -100,63 +101,192 @@ pcl::PointCloud<pcl::PointNormal>::Ptr ToPclWithNormals(const IcpCloud& cloud, c
   return out;
 }
 
+// Unit normal of each point from the covariance of its neighbours within
+// `radius` (the eigenvector of the smallest eigenvalue), turned towards the
+// camera at the origin; NaN where fewer than three points are in reach, as
+// PCL's NormalEstimation gives. On our hashed grid rather than PCL's kd-tree:
+// a fixed-radius query there costs a few hash look-ups.
+std::vector<Vec3> EstimateNormals(const std::vector<Vec3>& points, double radius) {
+  std::vector<Vec3f> p_f(points.size());
+  for (size_t i = 0; i < points.size(); ++i) p_f[i] = points[i].cast<float>();
+  const PointGrid grid(p_f, radius);
+  std::vector<Vec3> normals(points.size(), Vec3::Constant(std::nan("")));
+  for (uint32_t i = 0; i < points.size(); ++i) {
+    // Moments of the offsets from point i: millimetres, so float keeps
+    // their covariance exact enough (no large means to cancel).
+    float m[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // sums of x y z xx xy xz yy yz zz
+    int count = 1;  // point i itself, offset zero
+    grid.ForEachNeighborOf(
+        i, radius,
+        [&](uint32_t j, float) {
+          const float x = p_f[j].x() - p_f[i].x(), y = p_f[j].y() - p_f[i].y(), z = p_f[j].z() - p_f[i].z();
+          m[0] += x, m[1] += y, m[2] += z;
+          m[3] += x * x, m[4] += x * y, m[5] += x * z, m[6] += y * y, m[7] += y * z, m[8] += z * z;
+          ++count;
+        },
+        [](uint32_t) { return false; });
+    if (count < 3) continue;
+    Eigen::Matrix3d second;
+    second << m[3], m[4], m[5], m[4], m[6], m[7], m[5], m[7], m[8];
+    const Vec3 mean = Vec3(m[0], m[1], m[2]) / count;
+    const Eigen::Matrix3d covariance = second / count - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(covariance);
+    Vec3 n = solver.eigenvectors().col(0);
+    if (n.dot(points[i]) > 0) n = -n;  // the camera sits at the origin
+    normals[i] = n;
+  }
+  return normals;
+}
+
 // Reduces a frame's cloud; for point_to_plane also estimates normals and
 // drops points whose neighbourhood is too thin for one.
 IcpCloud PrepareCloud(const CameraCloud& cloud, const RegistrationParams& params) {
   IcpCloud out;
   out.p_C = VoxelCentroids(cloud, params.voxel_size);
   if (params.objective != "point_to_plane" || out.p_C.size() < kMinPoints) return out;
-  const auto xyz = ToPcl(out.p_C, Pose::Identity());
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimate;
-  estimate.setInputCloud(xyz);
-  estimate.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
-  estimate.setRadiusSearch(params.normal_radius);
-  pcl::PointCloud<pcl::Normal> normals;
-  estimate.compute(normals);
+  const std::vector<Vec3> normals = EstimateNormals(out.p_C, params.normal_radius);
   std::vector<Vec3> kept;
   for (size_t i = 0; i < out.p_C.size(); ++i) {
-    const pcl::Normal& n = normals[i];
-    if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z)) continue;
+    if (!normals[i].allFinite()) continue;
     kept.push_back(out.p_C[i]);
-    out.n_C.push_back(Vec3(n.normal_x, n.normal_y, n.normal_z).normalized());
+    out.n_C.push_back(normals[i].normalized());
   }
   out.p_C = std::move(kept);
   return out;
 }
 
-// Share of `points` (placed by X) with a neighbour in `tree` within `radius`.
-double MatchedShare(const pcl::KdTreeFLANN<pcl::PointXYZ>& tree, const std::vector<Vec3>& points,
-                    const Pose& X, double radius) {
-  if (points.empty()) return 0.0;
-  std::vector<int> index(1);
-  std::vector<float> d2(1);
-  size_t matched = 0;
-  for (const Vec3& p : points) {
-    const Vec3 q = X * p;
-    const pcl::PointXYZ query(float(q.x()), float(q.y()), float(q.z()));
-    if (tree.nearestKSearch(query, 1, index, d2) == 1 && d2[0] <= radius * radius) ++matched;
+// At most `most` of the cloud's points, every ceil(n / most)-th (all with
+// most = 0). The reduced cloud is in image scan order, so the stride sample
+// spreads evenly over the view.
+IcpCloud StrideSample(const IcpCloud& cloud, int most) {
+  const size_t n = cloud.p_C.size();
+  if (most <= 0 || n <= size_t(most)) return cloud;
+  const size_t step = (n + size_t(most) - 1) / size_t(most);
+  IcpCloud out;
+  for (size_t i = 0; i < n; i += step) {
+    out.p_C.push_back(cloud.p_C[i]);
+    if (!cloud.n_C.empty()) out.n_C.push_back(cloud.n_C[i]);
   }
+  return out;
+}
+
+// A frame's reduced cloud in both roles, built once: as a target (every
+// point, a grid for nearest-point queries within the correspondence
+// distance, the PCL cloud ICP reads) and as a source (the stride sample ICP
+// moves and whose matched share is the fitness).
+struct Target {
+  IcpCloud cloud;
+  std::vector<Vec3f> p_f;  // cloud.p_C in float, indexed by the grid
+  PointGrid grid;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz;
+  pcl::PointCloud<pcl::PointNormal>::Ptr with_normals;  // point_to_plane only
+  IcpCloud sample;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr sample_xyz;
+  pcl::PointCloud<pcl::PointNormal>::Ptr sample_with_normals;  // point_to_plane only
+
+  Target(IcpCloud c, const RegistrationParams& params)
+      : cloud(std::move(c)),
+        p_f(ToFloat(cloud.p_C)),
+        grid(p_f, params.max_correspondence_distance),
+        sample(StrideSample(cloud, params.sample_points)) {
+    xyz = ToPcl(cloud.p_C, Pose::Identity());
+    sample_xyz = ToPcl(sample.p_C, Pose::Identity());
+    if (!cloud.n_C.empty()) {
+      with_normals = ToPclWithNormals(cloud, Pose::Identity());
+      sample_with_normals = ToPclWithNormals(sample, Pose::Identity());
+    }
+  }
+  Target(const Target&) = delete;  // the grid points into p_f
+  Target& operator=(const Target&) = delete;
+
+  // The nearest target point within `radius` of q (-1 if none).
+  int Nearest(const Vec3f& q, double radius, float* d2) const { return grid.Nearest(q, radius, d2); }
+
+ private:
+  static std::vector<Vec3f> ToFloat(const std::vector<Vec3>& points) {
+    std::vector<Vec3f> out(points.size());
+    for (size_t i = 0; i < points.size(); ++i) out[i] = points[i].cast<float>();
+    return out;
+  }
+};
+
+// PCL's ICP loop (its transformation estimation and convergence test) with
+// our data association: each source point's nearest target point within the
+// correspondence distance, from the target's grid. PCL's own estimator asks
+// its kd-tree once per point, and each of those calls opens an OpenMP region
+// in FLANN; that overhead was most of the registration time here.
+template <class P>
+class GridCorrespondences : public pcl::registration::CorrespondenceEstimationBase<P, P, float> {
+ public:
+  using Base = pcl::registration::CorrespondenceEstimationBase<P, P, float>;
+  explicit GridCorrespondences(const Target* target) : target_(target) { this->corr_name_ = "GridCorrespondences"; }
+
+  void determineCorrespondences(pcl::Correspondences& out, double max_distance) override {
+    out.clear();
+    if (!this->input_) return;
+    out.reserve(this->input_->size());
+    for (size_t i = 0; i < this->input_->size(); ++i) {
+      const P& p = (*this->input_)[i];
+      float d2 = 0;
+      const int j = target_->Nearest(Vec3f(p.x, p.y, p.z), max_distance, &d2);
+      if (j >= 0) out.emplace_back(int(i), j, d2);
+    }
+  }
+  // ICP here never asks for reciprocal correspondences.
+  void determineReciprocalCorrespondences(pcl::Correspondences& out, double max_distance) override {
+    determineCorrespondences(out, max_distance);
+  }
+  typename Base::Ptr clone() const override { return std::make_shared<GridCorrespondences>(*this); }
+
+ private:
+  const Target* target_;
+};
+
+// Share of `points` (placed by X) with a target point within `radius`.
+double MatchedShare(const Target& target, const std::vector<Vec3>& points, const Pose& X, double radius) {
+  if (points.empty()) return 0.0;
+  size_t matched = 0;
+  float d2 = 0;
+  for (const Vec3& p : points)
+    if (target.Nearest((X * p).cast<float>(), radius, &d2) >= 0) ++matched;
   return double(matched) / double(points.size());
 }
 
-// Runs the chosen ICP on source (already placed by the initial guess) and
-// target; returns the correction T with target ~ T * source, or nothing if
-// ICP did not converge.
+// Runs the chosen ICP from the initial guess X_init (target ~ X_init *
+// source); returns its final pose, or nothing if ICP did not converge.
 template <class Icp, class Cloud>
-std::optional<Pose> RunIcp(Icp& icp, const Cloud& source, const Cloud& target,
+std::optional<Pose> RunIcp(Icp& icp, const Cloud& source, const Cloud& target, const Pose& X_init,
                            const RegistrationParams& params) {
   icp.setInputSource(source);
   icp.setInputTarget(target);
   icp.setMaxCorrespondenceDistance(params.max_correspondence_distance);
   icp.setMaximumIterations(params.max_iterations);
-  // Stop once a step moves less than a micrometre (the epsilon is squared).
-  icp.setTransformationEpsilon(1e-12);
+  // Stop once a step moves less than 10 um (the epsilon is squared) and
+  // turns less than 1e-4 rad (the rotation epsilon is its cosine): well
+  // below the 0.5 mm and 0.1 deg registration must reach. Without the
+  // rotation epsilon PCL derives it from the translation one (1 - eps),
+  // which almost no step meets, and ICP runs all its iterations.
+  icp.setTransformationEpsilon(1e-10);
+  icp.setTransformationRotationEpsilon(std::cos(1e-4));
   typename Cloud::element_type aligned;
-  icp.align(aligned);
+  icp.align(aligned, X_init.matrix().cast<float>());
   if (!icp.hasConverged()) return std::nullopt;
-  Pose T = Pose::Identity();
-  T.matrix() = icp.getFinalTransformation().template cast<double>();
-  return T;
+  Pose X = Pose::Identity();
+  X.matrix() = icp.getFinalTransformation().template cast<double>();
+  return X;
+}
+
+// ICP with our correspondences (GridCorrespondences) for the objectives
+// that need nothing but nearest points; the target's kd-tree PCL would
+// build is never used, so it is not built (force_no_recompute).
+template <class Icp, class P>
+std::optional<Pose> RunGridIcp(Icp& icp, const typename pcl::PointCloud<P>::Ptr& source,
+                               const typename pcl::PointCloud<P>::Ptr& target, const Target& grid_target,
+                               const Pose& X_init, const RegistrationParams& params) {
+  icp.setCorrespondenceEstimation(std::make_shared<GridCorrespondences<P>>(&grid_target));
+  icp.setSearchMethodTarget(std::make_shared<pcl::search::KdTree<P>>(), true);
+  return RunIcp(icp, source, target, X_init, params);
 }
 
 struct Alignment {
@@ -166,50 +296,41 @@ struct Alignment {
 
 // Aligns `source` (its camera frame Cs) to `target` (camera frame Ct),
 // starting from X_CtCs_init, the reported relative pose. Works in Ct.
-Alignment AlignFrames(const IcpCloud& source, const IcpCloud& target,
-                      const pcl::KdTreeFLANN<pcl::PointXYZ>& target_tree, const Pose& X_CtCs_init,
+Alignment AlignFrames(const Target& source, const Target& target, const Pose& X_CtCs_init,
                       const RegistrationParams& params) {
   Alignment out;
   const double d = params.max_correspondence_distance;
-  if (source.p_C.size() < kMinPoints) return out;
+  const std::vector<Vec3>& points = source.sample.p_C;
+  const double n = double(source.cloud.p_C.size());
+  if (n < kMinPoints) return out;
   // No overlap at the reported motion: skip ICP rather than let it wander.
-  if (MatchedShare(target_tree, source.p_C, X_CtCs_init, d) * double(source.p_C.size()) < double(kMinPoints))
-    return out;
+  if (MatchedShare(target, points, X_CtCs_init, d) * n < double(kMinPoints)) return out;
 
-  std::optional<Pose> correction;
+  std::optional<Pose> X;
   if (params.objective == "point_to_plane") {
     pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal> icp;
-    correction = RunIcp(icp, ToPclWithNormals(source, X_CtCs_init),
-                        ToPclWithNormals(target, Pose::Identity()), params);
+    X = RunGridIcp<decltype(icp), pcl::PointNormal>(icp, source.sample_with_normals, target.with_normals, target,
+                                                    X_CtCs_init, params);
   } else if (params.objective == "point_to_point") {
     pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    correction = RunIcp(icp, ToPcl(source.p_C, X_CtCs_init), ToPcl(target.p_C, Pose::Identity()), params);
+    X = RunGridIcp<decltype(icp), pcl::PointXYZ>(icp, source.sample_xyz, target.xyz, target, X_CtCs_init, params);
   } else {
     PB_CHECK(params.objective == "gicp", "unknown ICP objective '" + params.objective + "'");
+    // GICP needs each point's neighbourhood covariance: PCL's kd-trees.
     pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    correction = RunIcp(icp, ToPcl(source.p_C, X_CtCs_init), ToPcl(target.p_C, Pose::Identity()), params);
+    X = RunIcp(icp, source.sample_xyz, target.xyz, X_CtCs_init, params);
   }
   out.use = FrameUse::kDiscarded;
-  if (!correction || !correction->matrix().allFinite()) return out;
-  const double turn_deg = RotationAngle(correction->linear(), Eigen::Matrix3d::Identity()) * 180.0 / M_PI;
-  if (correction->translation().norm() > params.max_correction_m || turn_deg > params.max_correction_deg)
+  if (!X || !X->matrix().allFinite()) return out;
+  const Pose correction = *X * X_CtCs_init.inverse();  // ICP's change to the reported motion, in Ct
+  const double turn_deg = RotationAngle(correction.linear(), Eigen::Matrix3d::Identity()) * 180.0 / M_PI;
+  if (correction.translation().norm() > params.max_correction_m || turn_deg > params.max_correction_deg)
     return out;
-  out.X_target_source = *correction * X_CtCs_init;
-  const double fitness = MatchedShare(target_tree, source.p_C, out.X_target_source, d);
+  out.X_target_source = *X;
+  const double fitness = MatchedShare(target, points, out.X_target_source, d);
   out.use = fitness >= params.fitness_threshold ? FrameUse::kUsed : FrameUse::kNotMatched;
   return out;
 }
-
-// The target side of an alignment: the last used frame's reduced cloud and
-// its kd-tree (for the matched share).
-struct Target {
-  IcpCloud cloud;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-
-  explicit Target(IcpCloud c) : cloud(std::move(c)) {
-    if (!cloud.p_C.empty()) tree.setInputCloud(ToPcl(cloud.p_C, Pose::Identity()));
-  }
-};
 
 // A frame kept by the frame-to-frame pass, for the pose graph.
 struct KeptFrame {
@@ -249,7 +370,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
     if (!last) {
       out.X_WC[k] = frame.X_WC;
       out.use[k] = frame.depth.empty() ? FrameUse::kNoDepth : FrameUse::kUsed;
-      if (!frame.depth.empty()) keep(k, std::make_shared<const Target>(PrepareCloud(cloud_of(k), params)), nullptr);
+      if (!frame.depth.empty()) keep(k, std::make_shared<const Target>(PrepareCloud(cloud_of(k), params), params), nullptr);
       continue;
     }
     const Pose X_ClCk_init = stream.frames[*last].X_WC.inverse() * frame.X_WC;
@@ -258,7 +379,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
       out.use[k] = FrameUse::kNoDepth;
       continue;
     }
-    auto source = std::make_shared<const Target>(PrepareCloud(cloud_of(k), params));
+    auto source = std::make_shared<const Target>(PrepareCloud(cloud_of(k), params), params);
     // Nothing to align to (the last used frame saw almost no plant): this
     // frame is taken at its chained pose and becomes the reference.
     if (target->cloud.p_C.size() < kMinPoints) {
@@ -266,7 +387,7 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
       keep(k, std::move(source), &X_ClCk_init);
       continue;
     }
-    const Alignment a = AlignFrames(source->cloud, target->cloud, target->tree, X_ClCk_init, params);
+    const Alignment a = AlignFrames(*source, *target, X_ClCk_init, params);
     out.use[k] = a.use;
     if (a.use != FrameUse::kUsed) continue;
     out.X_WC[k] = out.X_WC[*last] * a.X_target_source;
@@ -295,7 +416,7 @@ Registration PoseGraphRegistration(const SensorStream& stream, const CameraCloud
       if (X_CjCi.translation().norm() > params.loop_closure_distance_m) continue;
       const Target& target = *kept[j].target;
       if (target.cloud.p_C.size() < kMinPoints) continue;
-      const Alignment a = AlignFrames(kept[i].target->cloud, target.cloud, target.tree, X_CjCi, params);
+      const Alignment a = AlignFrames(*kept[i].target, target, X_CjCi, params);
       if (a.use != FrameUse::kUsed) continue;
       edges.push_back({int(j), int(i), a.X_target_source, params.edge_sigma_m,
                        params.edge_sigma_deg * M_PI / 180.0});

@@ -31,6 +31,10 @@ struct RegistrationParams {
   double voxel_size = 0.002;                   // m; clouds are averaged per voxel before ICP
   double max_correspondence_distance = 0.005;  // m; farther point pairs are not matched
   int max_iterations = 30;                     // ICP iterations per frame
+  // Most points of a frame's reduced cloud that ICP moves and that its
+  // fitness is measured on (a stride sample; 0: all). The frame keeps all
+  // of them as a target. 2000 estimates a 50 % fitness within about 1 %.
+  int sample_points = 2000;
   std::string objective = "point_to_plane";    // what ICP minimises
   double normal_radius = 0.006;                // m; neighbourhood of a point-to-plane normal
   // Share of the source points with a target point within
@@ -60,6 +64,10 @@ struct RegistrationParams {
     a("max_correspondence_distance", max_correspondence_distance,
       "ICP (frame_to_frame, pose_graph): farthest point pair ICP matches (m)", Range{0.0002, 0.2});
     a("max_iterations", max_iterations, "ICP (frame_to_frame, pose_graph): ICP iterations per frame", Range{1, 1000});
+    a("sample_points", sample_points,
+      "ICP (frame_to_frame, pose_graph): most points of a frame ICP moves and measures the fitness on "
+      "(an even sample; 0 = all)",
+      Range{0, 10000000});
     a("objective", objective, "ICP (frame_to_frame, pose_graph): ICP objective", Choices{"point_to_point", "point_to_plane", "gicp"});
     a("normal_radius", normal_radius, "ICP (frame_to_frame, pose_graph): radius of the point-to-plane normals (m)",
       Range{0.0005, 0.1});

@@ -12,3 +12,7 @@ add_executable(bench_registration registration_bench.cc ${PROJECT_SOURCE_DIR}/te
 target_link_libraries(bench_registration PRIVATE prunebench::pipeline benchmark::benchmark_main)
 add_executable(bench_mujoco mujoco_bench.cc)
 target_link_libraries(bench_mujoco PRIVATE prunebench::sim prunebench::plants benchmark::benchmark)
+# The whole pipeline per frame on a rendered pepper scan, per registration method.
+add_executable(bench_episode_pipeline episode_pipeline_bench.cc)
+target_link_libraries(bench_episode_pipeline PRIVATE prunebench::eval benchmark::benchmark_main)
+target_compile_definitions(bench_episode_pipeline PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

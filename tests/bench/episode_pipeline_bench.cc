@@ -1,0 +1,60 @@
+// The whole pipeline per frame on a rendered scan, for the registration
+// budget (issue 11: at most 25 ms per frame amortised with pose_graph on).
+// The scan is episode 0 of scenes/experiments/pepper_lab.yaml with the
+// handheld_slam pose preset (a 640x480 L515-like view, reported poses
+// drifting as SLAM's do), rendered once; each benchmark runs RunPipeline on
+// it with one registration method. Counters: seconds per frame and the
+// camera position RMSE in the world frame the method leaves (pose_ate_mm).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "core/config.h"
+#include "eval/experiment.h"
+#include "eval/trajectory_metrics.h"
+#include "pipeline/pipeline.h"
+
+namespace pb::eval {
+namespace {
+
+struct Scan {
+  ExperimentConfig config;
+  sim::Dataset data;
+};
+
+const Scan& PepperScan() {
+  static const Scan scan = [] {
+    Scan s;
+    s.config = LoadConfig<ExperimentConfig>(PB_SOURCE_DIR "/scenes/experiments/pepper_lab.yaml",
+                                            {"pose.preset=handheld_slam"});
+    const Episode episode = MakeEpisode(s.config.episode, s.config.seed, 0, s.config.file);
+    s.data = RenderEpisodeDataset(s.config.episode, episode);
+    return s;
+  }();
+  return scan;
+}
+
+void BM_PipelinePerFrame(benchmark::State& state, const std::string& method) {
+  const Scan& scan = PepperScan();
+  pipeline::PipelineParams params = scan.config.pipeline;
+  params.registration.method = method;
+  pipeline::PipelineResult result;
+  for (auto _ : state) {
+    result = pipeline::RunPipeline(scan.data.sensors, params, scan.config.episode.rules);
+    benchmark::DoNotOptimize(result.cloud.data());
+  }
+  const Tally tally = ScorePoses(scan.data.X_WC_true, result.poses, result.frame_use);
+  const auto errors = tally.samples.find("pose_error_mm");
+  state.counters["pose_ate_mm"] = errors == tally.samples.end() ? -1.0 : Rms(errors->second);
+  state.counters["frames"] = double(scan.data.sensors.frames.size());
+  state.counters["s_per_frame"] = benchmark::Counter(double(scan.data.sensors.frames.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_PipelinePerFrame, none, std::string("none"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PipelinePerFrame, frame_to_frame, std::string("frame_to_frame"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PipelinePerFrame, pose_graph, std::string("pose_graph"))->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pb::eval
