@@ -316,9 +316,11 @@ Alignment AlignFrames(const Target& source, const Target& target, const Pose& X_
     X = RunGridIcp<decltype(icp), pcl::PointXYZ>(icp, source.sample_xyz, target.xyz, target, X_CtCs_init, params);
   } else {
     PB_CHECK(params.objective == "gicp", "unknown ICP objective '" + params.objective + "'");
-    // GICP needs each point's neighbourhood covariance: PCL's kd-trees.
+    // GICP needs each point's neighbourhood covariance, from PCL's
+    // kd-trees over the whole source: on the sparser sample those
+    // neighbourhoods widen and GICP stopped 1 mm / 0.2 deg short.
     pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    X = RunIcp(icp, source.sample_xyz, target.xyz, X_CtCs_init, params);
+    X = RunIcp(icp, source.xyz, target.xyz, X_CtCs_init, params);
   }
   out.use = FrameUse::kDiscarded;
   if (!X || !X->matrix().allFinite()) return out;

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "core/rng.h"
+
 namespace pb::pipeline {
 namespace {
 
@@ -90,6 +94,40 @@ TEST(Backproject, MismatchedImagesAreAnInputError) {
   PlaneShot shot = MakePlaneShot(cam);
   shot.frame.segmentation = LabelImage(10, 10, 5);
   EXPECT_THROW(BackprojectFrame(shot.frame, cam, {}), InputError);
+}
+
+}  // namespace
+}  // namespace pb::pipeline
+
+namespace pb::pipeline {
+namespace {
+
+// The filtered depth the pipeline keeps between registration and fusion is
+// the filtered image, bit for bit, and back-projects to the same points.
+TEST(Backproject, FilteredDepthKeptAsChangesIsTheFilteredImage) {
+  const CameraIntrinsics cam = SmallCamera();
+  PlaneShot shot = MakePlaneShot(cam);
+  Rng rng(7);
+  for (float& z : shot.frame.depth.data) z += float(rng.Normal(0.0, 0.003));
+  shot.frame.depth.at(10, 10) += 0.2f;  // a flying pixel
+  BackprojectParams params;
+  const DepthImage filtered = FilterDepth(shot.frame, params);
+  const DepthChanges changes = ChangesOf(shot.frame.depth, filtered);
+  EXPECT_GT(changes.pixel.size(), shot.frame.depth.data.size() / 2);  // the noise was smoothed
+  const DepthImage restored = ApplyChanges(shot.frame.depth, changes);
+  ASSERT_EQ(restored.data.size(), filtered.data.size());
+  EXPECT_EQ(std::memcmp(restored.data.data(), filtered.data.data(), filtered.data.size() * sizeof(float)), 0);
+  EXPECT_EQ(restored.at(10, 10), 0.0f);  // dropped, and kept dropped
+
+  const CameraCloud direct = BackprojectToCamera(shot.frame, cam, params, /*filter=*/true);
+  const CameraCloud kept = BackprojectDepth(shot.frame, restored, cam, params);
+  ASSERT_EQ(direct.size(), kept.size());
+  for (size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(direct[i].p_C, kept[i].p_C);
+    EXPECT_EQ(direct[i].cls, kept[i].cls);
+  }
+  // A depth image of another size is refused, not read out of bounds.
+  EXPECT_ANY_THROW(BackprojectDepth(shot.frame, DepthImage(8, 8, 0.5f), cam, params));
 }
 
 }  // namespace
