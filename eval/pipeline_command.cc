@@ -1,5 +1,7 @@
 #include "eval/pipeline_command.h"
 
+#include <map>
+
 #include <chrono>
 #include <cstdio>
 
@@ -93,6 +95,17 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   for (size_t k = 0; k < result.poses.size(); ++k) used.push_back({stream.frames[k].timestamp, result.poses[k]});
   WriteTumPoses(staged.path() / "poses.txt", used, "poses the pipeline used (registration " +
                                                        config.pipeline.registration.method + ")");
+  // What registration made of each frame (VINUM table 4's columns).
+  std::string use_csv = "frame,timestamp,use\n";
+  std::map<std::string, int> use_count;
+  for (size_t k = 0; k < result.frame_use.size(); ++k) {
+    const std::string use(pipeline::FrameUseName(result.frame_use[k]));
+    ++use_count[use];
+    char line[96];
+    std::snprintf(line, sizeof line, "%zu,%.6f,%s\n", k, stream.frames[k].timestamp, use.c_str());
+    use_csv += line;
+  }
+  WriteFileAtomic(staged.path() / "frame_use.csv", use_csv);
   Json timings = Json::object();
   timings["schema"] = "prunebench.timings/1";
   timings["frames"] = stream.frames.size();
@@ -103,8 +116,10 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
   WriteFileAtomic(staged.path() / "timings.json", DumpJson(timings));
   WriteFileAtomic(staged.path() / "config.resolved.yaml", ToYaml(config));
   staged.Publish();
-  std::printf("%zu frames -> %zu points (%s, %s rules), %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
-              stream.frames.size(), result.cloud.size(), result.crop.c_str(), result.rules.c_str(),
+  std::string uses;
+  for (const auto& [use, n] : use_count) uses += (uses.empty() ? "" : ", ") + std::to_string(n) + " " + use;
+  std::printf("%zu frames (%s) -> %zu points (%s, %s rules), %zu instances, %zu cuts -> %s (read %.1f s, pipeline %.1f s)\n",
+              stream.frames.size(), uses.c_str(), result.cloud.size(), result.crop.c_str(), result.rules.c_str(),
               result.instances.size(),
               result.cuts.size(), out.c_str(), read_s, pipeline_s);
   return 0;

@@ -1,5 +1,6 @@
 #include "pipeline/registration.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -33,7 +34,7 @@ std::string_view FrameUseName(FrameUse u) {
 
 void RegistrationParams::Validate() const {
   // Normals need neighbours: a radius within one voxel finds none.
-  if (method == "frame_to_frame" && objective == "point_to_plane" && !(normal_radius > voxel_size)) {
+  if (method != "none" && objective == "point_to_plane" && !(normal_radius > voxel_size)) {
     std::ostringstream os;
     os << "normal_radius (" << normal_radius << ") must be greater than voxel_size (" << voxel_size
        << ") for the point_to_plane objective";
@@ -337,6 +338,7 @@ Alignment AlignFrames(const Target& source, const Target& target, const Pose& X_
 // A frame kept by the frame-to-frame pass, for the pose graph.
 struct KeptFrame {
   size_t k = 0;
+  int scan = 0;                          // which scan of the stream it belongs to
   std::shared_ptr<const Target> target;  // shared with the frame-to-frame pass
 };
 
@@ -346,6 +348,10 @@ struct KeptFrame {
 //   X_ClCk      = T_icp * X_ClCk_init    (T_icp: ICP's correction, in Cl)
 //   X_WC[k]     = X_WC[l] * X_ClCk
 // A frame that is not used keeps X_WC[l] * X_ClCk_init and is not fused.
+// A frame whose reported camera is more than new_scan_distance_m from the
+// last used frame's starts a new scan, at its reported pose, as the first
+// frame does: a robot that scans several pruning regions in one stream
+// registers each region's scan on its own, as VINUM does.
 // With `kept`, the used frames and their reduced clouds are kept and each
 // alignment becomes an edge between them in `edges` (vertex = index in kept).
 Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud_of,
@@ -357,22 +363,28 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
   out.use.resize(n);
   std::optional<size_t> last;
   std::shared_ptr<const Target> target;
+  int scan = -1;
   auto keep = [&](size_t k, std::shared_ptr<const Target> t, const Pose* X_ClCk) {
     if (kept) {
       if (X_ClCk && !kept->empty())
         edges->push_back({int(kept->size() - 1), int(kept->size()), *X_ClCk, params.edge_sigma_m,
                           params.edge_sigma_deg * M_PI / 180.0});
-      kept->push_back({k, t});
+      kept->push_back({k, scan, t});
     }
     last = k;
     target = std::move(t);
   };
   for (size_t k = 0; k < n; ++k) {
     const SensorFrame& frame = stream.frames[k];
-    if (!last) {
+    const bool new_scan =
+        !last || (frame.X_WC.translation() - stream.frames[*last].X_WC.translation()).norm() >
+                     params.new_scan_distance_m;
+    if (new_scan) {
       out.X_WC[k] = frame.X_WC;
       out.use[k] = frame.depth.empty() ? FrameUse::kNoDepth : FrameUse::kUsed;
-      if (!frame.depth.empty()) keep(k, std::make_shared<const Target>(PrepareCloud(cloud_of(k), params), params), nullptr);
+      if (frame.depth.empty()) continue;
+      ++scan;
+      keep(k, std::make_shared<const Target>(PrepareCloud(cloud_of(k), params), params), nullptr);
       continue;
     }
     const Pose X_ClCk_init = stream.frames[*last].X_WC.inverse() * frame.X_WC;
@@ -398,41 +410,67 @@ Registration FrameToFrame(const SensorStream& stream, const CameraCloudOf& cloud
   return out;
 }
 
+// Loop closures of kept frame i: up to loop_closure_window earlier kept
+// frames of its scan (its predecessor, already linked, left out) whose
+// cameras are within loop_closure_distance_m, nearest first; each one ICP
+// aligns i to becomes an edge. Nearest by distance rather than the last few
+// by index, so that a scan returning to its start (VINUM's closed loop)
+// links its end to its beginning.
+void AddLoopClosures(const std::vector<KeptFrame>& kept, const std::vector<Pose>& X_WC, size_t i,
+                     const RegistrationParams& params, std::vector<PoseGraphEdge>* edges) {
+  std::vector<std::pair<double, size_t>> near;
+  for (size_t j = 0; j + 1 < i; ++j) {
+    if (kept[j].scan != kept[i].scan || kept[j].target->cloud.p_C.size() < kMinPoints) continue;
+    const double d = (X_WC[j].translation() - X_WC[i].translation()).norm();
+    if (d <= params.loop_closure_distance_m) near.emplace_back(d, j);
+  }
+  std::sort(near.begin(), near.end());
+  if (near.size() > size_t(params.loop_closure_window)) near.resize(size_t(params.loop_closure_window));
+  for (const auto& [d, j] : near) {
+    const Alignment a = AlignFrames(*kept[i].target, *kept[j].target, X_WC[j].inverse() * X_WC[i], params);
+    if (a.use != FrameUse::kUsed) continue;
+    edges->push_back({int(j), int(i), a.X_target_source, params.edge_sigma_m, params.edge_sigma_deg * M_PI / 180.0});
+  }
+}
+
 // VINUM's registration: the frame-to-frame pass with its gates, loop
-// closures between kept frames up to loop_closure_window kept frames apart
-// whose cameras are within loop_closure_distance_m, and the pose graph of
-// the kept frames. Frames that were not kept follow the kept frame before
-// them.
+// closures (AddLoopClosures), and per scan the pose graph of its kept
+// frames, its first frame held. Frames that were not kept follow the kept
+// frame before them.
 Registration PoseGraphRegistration(const SensorStream& stream, const CameraCloudOf& cloud_of,
                                    const RegistrationParams& params) {
   std::vector<KeptFrame> kept;
   std::vector<PoseGraphEdge> edges;
   Registration out = FrameToFrame(stream, cloud_of, params, &kept, &edges);
-  if (kept.size() < 3) return out;
   std::vector<Pose> initial;
   for (const KeptFrame& f : kept) initial.push_back(out.X_WC[f.k]);
-  for (size_t i = 0; i < kept.size(); ++i) {
-    for (size_t j = i >= size_t(params.loop_closure_window) ? i - size_t(params.loop_closure_window) : 0;
-         j + 1 < i; ++j) {
-      const Pose X_CjCi = initial[j].inverse() * initial[i];
-      if (X_CjCi.translation().norm() > params.loop_closure_distance_m) continue;
-      const Target& target = *kept[j].target;
-      if (target.cloud.p_C.size() < kMinPoints) continue;
-      const Alignment a = AlignFrames(*kept[i].target, target, X_CjCi, params);
-      if (a.use != FrameUse::kUsed) continue;
-      edges.push_back({int(j), int(i), a.X_target_source, params.edge_sigma_m,
-                       params.edge_sigma_deg * M_PI / 180.0});
+  for (size_t i = 0; i < kept.size(); ++i) AddLoopClosures(kept, initial, i, params, &edges);
+
+  std::vector<Pose> optimised = initial;
+  for (int scan = 0; !kept.empty() && scan <= kept.back().scan; ++scan) {
+    std::vector<int> vertex(kept.size(), -1);  // kept index -> vertex of this scan's graph
+    std::vector<Pose> scan_initial;
+    std::vector<size_t> members;
+    for (size_t i = 0; i < kept.size(); ++i)
+      if (kept[i].scan == scan) vertex[i] = int(scan_initial.size()), scan_initial.push_back(initial[i]), members.push_back(i);
+    if (scan_initial.size() < 3) continue;
+    std::vector<PoseGraphEdge> scan_edges;
+    for (PoseGraphEdge e : edges) {
+      if (vertex[size_t(e.from)] < 0 || vertex[size_t(e.to)] < 0) continue;
+      e.from = vertex[size_t(e.from)], e.to = vertex[size_t(e.to)];
+      scan_edges.push_back(e);
     }
+    const PoseGraphResult graph = OptimizePoseGraph(scan_initial, scan_edges, params.pose_graph);
+    if (!graph.usable) continue;  // this scan's frame-to-frame poses stand
+    for (size_t m = 0; m < members.size(); ++m) optimised[members[m]] = graph.X_WC[m];
   }
-  const PoseGraphResult graph = OptimizePoseGraph(initial, edges, params.pose_graph);
-  if (!graph.usable) return out;  // the frame-to-frame poses stand
   const std::vector<Pose> before = out.X_WC;
   size_t i = 0;
-  for (size_t k = 0; k < out.X_WC.size(); ++k) {
+  for (size_t k = 0; k < out.X_WC.size() && !kept.empty(); ++k) {
     while (i + 1 < kept.size() && kept[i + 1].k <= k) ++i;
     if (kept[i].k > k) continue;  // before the first kept frame
     const size_t l = kept[i].k;
-    out.X_WC[k] = graph.X_WC[i] * (before[l].inverse() * before[k]);
+    out.X_WC[k] = optimised[i] * (before[l].inverse() * before[k]);
   }
   return out;
 }

@@ -43,9 +43,14 @@ struct RegistrationParams {
   double fitness_threshold = 0.5;
   double max_correction_m = 0.05;    // m; a larger ICP correction of the reported motion is rejected
   double max_correction_deg = 10.0;  // deg; ... and a larger turn
-  // pose_graph: a kept frame is also aligned to the kept frames up to this
-  // many kept frames before it whose cameras are within the distance.
-  int loop_closure_window = 5;
+  // A frame whose reported camera is farther than this from the last used
+  // frame's starts a new scan at its reported pose (a robot moving on to
+  // the next pruning region; VINUM registers each region's scan alone).
+  double new_scan_distance_m = 0.3;
+  // pose_graph: a kept frame is also aligned to up to this many earlier
+  // kept frames of its scan, the nearest whose cameras are within the
+  // distance (loop closures).
+  int loop_closure_window = 4;
   double loop_closure_distance_m = 0.15;
   double edge_sigma_m = 0.001;    // m; standard deviation of an ICP edge's translation
   double edge_sigma_deg = 0.2;    // deg; ... and of its rotation
@@ -77,8 +82,14 @@ struct RegistrationParams {
       "ICP (frame_to_frame, pose_graph): largest ICP correction of the reported motion (m), else discarded", Range{0.0, 1.0});
     a("max_correction_deg", max_correction_deg,
       "ICP (frame_to_frame, pose_graph): largest ICP correction of the reported turn (deg), else discarded", Range{0.0, 180.0});
+    a("new_scan_distance_m", new_scan_distance_m,
+      "ICP (frame_to_frame, pose_graph): a reported camera move from the last used frame beyond which "
+      "a new scan starts at the reported pose (m)",
+      Range{0.0, 100.0});
     a("loop_closure_window", loop_closure_window,
-      "pose_graph: kept frames back that a kept frame is also aligned to (loop closures)", Range{2, 1000});
+      "pose_graph: most earlier kept frames of its scan a kept frame is also aligned to, the nearest "
+      "within loop_closure_distance_m (loop closures)",
+      Range{0, 1000});
     a("loop_closure_distance_m", loop_closure_distance_m,
       "pose_graph: farthest camera distance of a loop-closure pair (m)", Range{0.0, 10.0});
     a("edge_sigma_m", edge_sigma_m, "pose_graph: translation standard deviation of an ICP edge (m)",

@@ -150,6 +150,50 @@ TEST(FrameToFrameAllPoints, AlignsEveryValidPixel) {
   EXPECT_LT(RotationErrorDeg(result.poses[1], FrontView()), 0.1);
 }
 
+// A stream of two scans of two regions 0.8 m apart (a robot moving on to
+// the next pruning region): the first frame of the second scan is placed at
+// its reported pose, as the stream's first frame is, and the second scan is
+// registered to it; without the new-scan rule that frame has nothing to
+// match and the rest of the stream is lost.
+TEST(PoseGraphScans, AFarMoveStartsANewScanAtTheReportedPose) {
+  const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
+  const Vec3 shift(0.8, 0, 0);
+  testing::Scene both = region.scene;
+  for (testing::Tube t : region.scene.tubes) {
+    for (Vec3& p : t.axis) p += shift;
+    both.tubes.push_back(t);
+  }
+  const SensorStream a = SameViewReportedOff(both);
+  SensorStream stream = a;
+  Pose X_shift = Pose::Identity();
+  X_shift.translate(shift);
+  Pose reported_off = Pose::Identity();  // the new scan's start is reported 4 mm off
+  reported_off.translate(Vec3(0.004, 0, 0));
+  for (size_t k = 0; k < 2; ++k) {
+    SensorFrame f = testing::RenderFrame(both, stream.camera, X_shift * FrontView());
+    f.X_WC = X_shift * a.frames[k].X_WC * reported_off;
+    f.timestamp = double(2 + k);
+    stream.frames.push_back(std::move(f));
+  }
+  RegistrationParams params;
+  params.method = "pose_graph";
+  params.max_correspondence_distance = 0.02;
+  params.max_iterations = 100;
+  const Registration reg = RegisterFrames(stream, CloudsOf(stream), params);
+  ASSERT_EQ(reg.use.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) EXPECT_EQ(reg.use[k], FrameUse::kUsed) << k;
+  EXPECT_LT(TranslationError(reg.X_WC[1], FrontView()), 0.0005);
+  EXPECT_EQ(reg.X_WC[2].matrix(), stream.frames[2].X_WC.matrix());
+  // Frame 3 is registered to frame 2: the two views coincide.
+  EXPECT_LT(TranslationError(reg.X_WC[3], reg.X_WC[2]), 0.0005);
+  EXPECT_LT(RotationErrorDeg(reg.X_WC[3], reg.X_WC[2]), 0.1);
+
+  params.new_scan_distance_m = 10.0;
+  const Registration one_scan = RegisterFrames(stream, CloudsOf(stream), params);
+  EXPECT_NE(one_scan.use[2], FrameUse::kUsed);
+  EXPECT_NE(one_scan.use[3], FrameUse::kUsed);
+}
+
 // method none: exactly the reported poses, whatever they are.
 TEST(RegisterFrames, NoneKeepsTheReportedPoses) {
   const testing::SpurRegion region = testing::MakeSpurRegion({0.0080});
