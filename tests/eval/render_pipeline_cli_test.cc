@@ -116,6 +116,14 @@ TEST_F(RenderPipelineCli, PipelineOnTheDatasetWritesCutsCloudOrgansAndTimings) {
     EXPECT_NEAR(used[k].t, reported[k].t, 1e-6);
     EXPECT_LT((used[k].X_WC.matrix() - reported[k].X_WC.matrix()).norm(), 1e-9) << k;
   }
+  // What became of each frame: without registration, every one is used.
+  const std::string uses = pb::ReadTextFile(Out("pipe") + "/frame_use.csv");
+  EXPECT_EQ(uses.rfind("frame,timestamp,use\n", 0), 0u) << uses;
+  size_t lines = 0, used_lines = 0;
+  for (size_t p = 0; (p = uses.find('\n', p)) != std::string::npos; ++p) ++lines;
+  for (size_t p = 0; (p = uses.find(",used\n", p)) != std::string::npos; ++p) ++used_lines;
+  EXPECT_EQ(lines, 16u);
+  EXPECT_EQ(used_lines, 15u);
   // The results score against the dataset's truth.
   const Result e = Prunebench("eval --truth " + (Dataset() / "truth" / "plant.json").string() + " --pred " +
                        Out("pipe") + "/cuts.json");
