@@ -1,5 +1,5 @@
 # The pipeline links only core and the agronomy rules: it never sees truth.
-# PCL for registration only, inside registration.cc (ICP and its normals).
+# PCL for registration only, inside registration.cc (its ICP loop and solvers).
 # Everywhere else every neighbour query has a fixed radius on a voxelised
 # cloud, which a hashed grid (neighbors.h) answers faster than a kd-tree, and
 # the thin-branch geometry (tube_fit.h, circle_fit.h) is our own for the
@@ -13,10 +13,10 @@ target_sources(prunebench_pipeline PRIVATE pose_graph.cc)
 target_link_libraries(prunebench_pipeline PRIVATE Ceres::ceres)
 add_library(prunebench::pipeline ALIAS prunebench_pipeline)
 target_link_libraries(prunebench_pipeline PUBLIC prunebench::core prunebench::agronomy)
-find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search features registration)
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search registration)
 target_include_directories(prunebench_pipeline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(prunebench_pipeline PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(prunebench_pipeline PRIVATE pcl_common pcl_kdtree pcl_search pcl_features pcl_registration)
+target_link_libraries(prunebench_pipeline PRIVATE pcl_common pcl_kdtree pcl_search pcl_registration)
 # GCC 12 at -O3 reports -Warray-bounds inside Eigen as PCL's point-to-plane
 # estimation instantiates it (a false positive in system headers).
 set_source_files_properties(registration.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
