@@ -180,22 +180,24 @@ struct Target {
   IcpCloud cloud;
   std::vector<Vec3f> p_f;  // cloud.p_C in float, indexed by the grid
   PointGrid grid;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz;
-  pcl::PointCloud<pcl::PointNormal>::Ptr with_normals;  // point_to_plane only
   IcpCloud sample;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr sample_xyz;
-  pcl::PointCloud<pcl::PointNormal>::Ptr sample_with_normals;  // point_to_plane only
+  // The PCL clouds ICP reads: with normals for point_to_plane, else plain.
+  pcl::PointCloud<pcl::PointNormal>::Ptr with_normals, sample_with_normals;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr xyz, sample_xyz;
 
   Target(IcpCloud c, const RegistrationParams& params)
       : cloud(std::move(c)),
         p_f(ToFloat(cloud.p_C)),
         grid(p_f, params.max_correspondence_distance),
         sample(StrideSample(cloud, params.sample_points)) {
-    xyz = ToPcl(cloud.p_C, Pose::Identity());
-    sample_xyz = ToPcl(sample.p_C, Pose::Identity());
-    if (!cloud.n_C.empty()) {
+    // (A cloud too small for normals has none, and is never aligned.)
+    if (params.objective == "point_to_plane") {
+      if (cloud.n_C.size() != cloud.p_C.size()) return;
       with_normals = ToPclWithNormals(cloud, Pose::Identity());
       sample_with_normals = ToPclWithNormals(sample, Pose::Identity());
+    } else {
+      xyz = ToPcl(cloud.p_C, Pose::Identity());
+      sample_xyz = ToPcl(sample.p_C, Pose::Identity());
     }
   }
   Target(const Target&) = delete;  // the grid points into p_f
