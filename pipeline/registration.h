@@ -28,13 +28,17 @@ struct RegistrationParams {
   // Which points ICP aligns: plant (the plant classes, as VINUM masks the
   // depth by the segmentation) or all (every pixel with valid depth).
   std::string points = "plant";
-  double voxel_size = 0.002;                   // m; clouds are averaged per voxel before ICP
+  // m; clouds are averaged per voxel before ICP. 3 mm: on the pepper_lab
+  // and vinum_scan15_d405 scans 2, 3 and 4 mm left the same trajectory
+  // error (0.33 mm ATE on the benchmark scan), and 3 mm costs half of 2.
+  double voxel_size = 0.003;
   double max_correspondence_distance = 0.005;  // m; farther point pairs are not matched
   int max_iterations = 30;                     // ICP iterations per frame
   // Most points of a frame's reduced cloud that ICP moves and that its
   // fitness is measured on (a stride sample; 0: all). The frame keeps all
-  // of them as a target. 2000 estimates a 50 % fitness within about 1 %.
-  int sample_points = 2000;
+  // of them as a target. 1000 estimates a 50 % fitness within about 1.6 %
+  // (one standard error).
+  int sample_points = 1000;
   std::string objective = "point_to_plane";    // what ICP minimises
   double normal_radius = 0.006;                // m; neighbourhood of a point-to-plane normal
   // Share of the source points with a target point within

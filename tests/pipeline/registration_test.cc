@@ -245,8 +245,10 @@ namespace {
 // An arc of views in front of the region whose reported poses drift by
 // 1 mm and 0.3 degrees more with every frame (odometry drift: 6.7 mm at
 // the end). The pose graph (frame-to-frame edges plus loop closures to the
-// frames before) places every frame within 1.5 mm and 0.2 degrees of the
-// truth; measured here 1.2 mm, frame_to_frame alone 1.15 mm.
+// frames before) places every frame within 2 mm and 0.25 degrees of the
+// truth, under a quarter of the drift; measured here at the default 3 mm
+// voxels 1.53 mm and 0.21 deg, frame_to_frame alone 1.78 mm (at 2 mm
+// voxels 1.2 and 1.15 mm: these thin canes lose points to coarser voxels).
 TEST(PoseGraphRegistration, RemovesOdometryDriftAlongAnArc) {
   const testing::SpurRegion region = testing::MakeSpurRegion({0.0080, 0.0064, 0.0092});
   const testing::DriftingScan scan = testing::MakeDriftingArc(region.scene, kTarget);
@@ -263,15 +265,16 @@ TEST(PoseGraphRegistration, RemovesOdometryDriftAlongAnArc) {
   for (size_t k = 0; k < truth.size(); ++k) {
     SCOPED_TRACE("frame " + std::to_string(k));
     EXPECT_EQ(reg.use[k], FrameUse::kUsed);
-    EXPECT_LT(RotationErrorDeg(reg.X_WC[k], truth[k]), 0.2);
+    EXPECT_LT(RotationErrorDeg(reg.X_WC[k], truth[k]), 0.25);
     worst_graph = std::max(worst_graph, TranslationError(reg.X_WC[k], truth[k]));
     worst_chain = std::max(worst_chain, TranslationError(chain.X_WC[k], truth[k]));
     worst_none = std::max(worst_none, TranslationError(stream.frames[k].X_WC, truth[k]));
   }
   std::cout << "worst position error: none " << worst_none * 1e3 << " mm, frame_to_frame " << worst_chain * 1e3
             << " mm, pose_graph " << worst_graph * 1e3 << " mm\n";
-  EXPECT_LT(worst_graph, 0.0015);
+  EXPECT_LT(worst_graph, 0.002);
   EXPECT_LT(worst_graph, 0.25 * worst_none);
+  EXPECT_LT(worst_graph, worst_chain) << "the loop closures must help";
   EXPECT_GT(worst_none, 0.005) << "the drift must be visible without registration";
 }
 
