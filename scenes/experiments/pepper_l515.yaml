@@ -5,6 +5,12 @@
 # from a SLAM-like odometry (handheld_slam: drift and jitter). The task is
 # the paper's: the lowest petiole's pruning point.
 #
+# Registration is off here (pipeline.registration.method: none, the
+# reported poses as they are), which is why the lowest petiole is found in
+# 0 of 10 episodes: the SLAM drift smears the fused cloud by ~17 mm. With
+# `pipeline.registration.method=frame_to_frame` (the paper's ICP refinement)
+# it is found in 7 of 10, with `pose_graph` in 8 of 10 (issue 11).
+#
 # `reference: ideal_sensors` runs the same episodes again with ideal
 # sensors (that is scenes/experiments/pepper_lab.yaml), and the summary
 # reports how far each metric falls from there.

@@ -12,6 +12,12 @@
 # The paper traced most wrong cuts to depth error at this range breaking the
 # 7 mm thickness decision; the delta to the ideal-sensor reference shows how
 # much of the pipeline's score the D405, the network and the arm cost.
+# Registration is off here (the arm's kinematic poses as they are). With
+# `pipeline.registration.method=pose_graph` (VINUM's ICP, fitness gate and
+# pose graph, each region's scan on its own) the relative pose error falls
+# from 1.46 to 0.42 mm, but the world-frame error does not (2.8 -> 3.1 mm):
+# most of it is the hand-eye offset, which ICP between frames cannot see
+# (issue 11's closing note has the numbers).
 name: vinum_scan15_d405
 seed: 1
 episodes: 4
