@@ -16,3 +16,13 @@ target_sources(prunebench_sim PRIVATE
   depth_noise.cc segmentation_noise.cc pose_noise.cc scene_renderer.cc sensor_model.cc)
 # Datasets on disk (DESIGN.md section 4).
 target_sources(prunebench_sim PRIVATE dataset_io.cc)
+# Robot arms and cut reachability (issue 12): MJCF strings (arm_model), MuJoCo
+# kinematics and IK (arm_kinematics, the one MuJoCo file besides the
+# renderer), Bullet collision and clearance (collision_world, the one Bullet
+# file), and the cut poses and verdicts (reachability).
+find_package(Bullet REQUIRED)
+target_sources(prunebench_sim PRIVATE
+  arm/arm_model.cc arm/arm_kinematics.cc arm/collision_world.cc arm/reachability.cc)
+set_source_files_properties(arm/collision_world.cc PROPERTIES
+  INCLUDE_DIRECTORIES ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_link_libraries(prunebench_sim PRIVATE BulletCollision LinearMath)

@@ -16,6 +16,7 @@
 #include "core/classes.h"
 #include "core/error.h"
 #include "sim/appearance.h"
+#include "sim/mujoco_load.h"
 
 namespace pb::sim {
 namespace {
@@ -302,21 +303,22 @@ struct VfsDeleter {
   }
 };
 
-mjModel* LoadModel(const std::string& xml) {
+}  // namespace
+
+mjModel* LoadMjcf(const std::string& xml, const char* file_name) {
   std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
-  PB_CHECK(mj_makeEmptyFileVFS(vfs.get(), kModelFile, int(xml.size())) == 0,
+  PB_CHECK(mj_makeEmptyFileVFS(vfs.get(), file_name, int(xml.size())) == 0,
            "mj_makeEmptyFileVFS failed");
-  const int file = mj_findFileVFS(vfs.get(), kModelFile);
+  const int file = mj_findFileVFS(vfs.get(), file_name);
   PB_CHECK(file >= 0, "generated MJCF missing from the VFS");
   std::memcpy(vfs->filedata[file], xml.data(), xml.size());
   char error[1000] = "";
-  mjModel* m = mj_loadXML(kModelFile, vfs.get(), error, sizeof(error));
+  mjModel* m = mj_loadXML(file_name, vfs.get(), error, sizeof(error));
   PB_CHECK(m != nullptr, std::string("MuJoCo rejected the generated MJCF: ") + error);
   return m;
 }
 
-}  // namespace
 
 void MujocoRendererParams::Validate() const {
   auto fail = [](const std::string& field, double value, const std::string& why) {
@@ -474,7 +476,7 @@ MujocoRenderer::MujocoRenderer(const Scene& scene, const CameraIntrinsics& camer
     im.radius = 0.5 * (im.mjcf.bounds.hi - im.mjcf.bounds.lo).norm();
   }
 
-  im.m = LoadModel(im.mjcf.xml);
+  im.m = LoadMjcf(im.mjcf.xml, kModelFile);
   PB_CHECK(size_t(im.m->ngeom) == im.mjcf.geom_cls.size(), "MuJoCo geom count differs from MJCF");
   PB_CHECK(im.m->ngeom < (1 << 24) - 1, "too many geoms for 24-bit segmentation colours");
   im.d = mj_makeData(im.m);

@@ -12,3 +12,6 @@ add_executable(bench_registration registration_bench.cc ${PROJECT_SOURCE_DIR}/te
 target_link_libraries(bench_registration PRIVATE prunebench::pipeline benchmark::benchmark_main)
 add_executable(bench_mujoco mujoco_bench.cc)
 target_link_libraries(bench_mujoco PRIVATE prunebench::sim prunebench::plants benchmark::benchmark)
+# Arm reachability: ms per cut and per vine (issue 12).
+add_executable(bench_reach reach_bench.cc)
+target_link_libraries(bench_reach PRIVATE prunebench::sim prunebench::plants benchmark::benchmark_main)

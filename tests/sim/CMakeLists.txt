@@ -19,3 +19,5 @@ pb_add_test(sim_texture_test
   SOURCES renderer_texture_test.cc
   LIBS prunebench::sim prunebench::plants opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
 target_include_directories(sim_texture_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The arms: kinematics against the published tables, IK, reachability verdicts.
+pb_add_test(arm_test SOURCES arm_test.cc LIBS prunebench::sim prunebench::plants)
