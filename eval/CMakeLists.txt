@@ -7,6 +7,8 @@ add_library(prunebench_eval
 add_library(prunebench::eval ALIAS prunebench_eval)
 # The render and pipeline commands and the trajectory preview (issue 5).
 target_sources(prunebench_eval PRIVATE render_command.cc pipeline_command.cc trajectory_preview.cc)
+# Arm reachability in scoring and the reach command (issue 12).
+target_sources(prunebench_eval PRIVATE arm_reach.cc reach_command.cc)
 target_link_libraries(prunebench_eval
   PUBLIC prunebench::core prunebench::plants prunebench::sim prunebench::pipeline
   PRIVATE opencv_core opencv_imgproc)

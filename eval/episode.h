@@ -14,6 +14,7 @@
 #include "plants/grapevine.h"
 #include "plants/pepper.h"
 #include "plants/plant_model.h"
+#include "sim/arm/reachability.h"
 #include "sim/dataset.h"
 #include "sim/scene.h"
 #include "sim/sensor_model.h"
@@ -37,13 +38,14 @@ struct PlantSpec {
 // The blocks that make an episode's frames. Configs embed it with
 // episode.Visit(a), so its blocks stay top-level keys (`plant.*`,
 // `rules.*`, `scene.*`, `camera.*`, `segmentation.*`, `pose.*`,
-// `renderer.*`, `trajectory.*`).
+// `renderer.*`, `trajectory.*`, `arm.*`).
 struct EpisodeConfig {
   PlantSpec plant;
   agronomy::PruningRules rules;  // the truth's cuts, and the pipeline's rules in a run
   sim::SceneParams scene;
   sim::SensorParams sensors;  // camera (with depth model), segmentation, pose, renderer
   sim::TrajectoryParams trajectory;
+  sim::ArmParams arm;  // the robot arm whose reach scores the cuts; none by default
 
   template <class A>
   void Visit(A& a) {
@@ -52,6 +54,7 @@ struct EpisodeConfig {
     a("scene", scene, "scene assembly: ground, trellis, neighbours");
     sensors.Visit(a);
     a("trajectory", trajectory, "scan trajectory");
+    a("arm", arm, "robot arm and cut reachability (model none: no reachability)");
   }
 };
 

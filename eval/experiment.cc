@@ -1,5 +1,8 @@
 #include "eval/experiment.h"
 
+#include <optional>
+
+#include "eval/arm_reach.h"
 #include "eval/figures.h"
 
 namespace pb::eval {
@@ -34,14 +37,27 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::f
   ep.instances = int(result.instances.size());
   ep.crop_rules = result.crop + "/" + result.rules;
 
+  // The arm's reach of the true and the proposed cuts, in the true scene.
+  std::optional<sim::Reachability> arm;
+  std::optional<EpisodeReach> reach;
+  if (config.episode.arm.enabled()) {
+    ScopedStageTimer t(ep.timing_s, "reach");
+    arm.emplace(config.episode.arm, episode.scene, plant);
+    reach = ReachCuts(*arm, plant, result.cuts, Rng::Stream(config.seed, uint64_t(index), "arm"));
+    ep.cuts = ReachJson(plant, result.cuts, *reach);
+  }
+
   {
     ScopedStageTimer t(ep.timing_s, "eval");
-    ep.tally = ScoreEpisode({plant, dataset.X_WC_true, result}, config.eval);
+    ep.tally = ScoreEpisode({plant, dataset.X_WC_true, result, reach ? &*reach : nullptr}, config.eval);
     ep.metrics = ComputeMetrics(ep.tally, config.eval);
     if (!figure_dir.empty())
       WriteEpisodeFigure(figure_dir / ("episode_" + std::to_string(index) + ".png"), plant, result.cloud,
                          result.cuts, config.eval.headline_gate_mm * 1e-3);
   }
+  if (reach && !figure_dir.empty())
+    WriteArmFigure(figure_dir / ("episode_" + std::to_string(index) + "_arm.png"), episode.scene, *arm, plant,
+                   result.cuts, *reach);
   return ep;
 }
 

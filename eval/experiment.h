@@ -55,7 +55,10 @@ struct EpisodeResult {
   std::string crop_rules;  // the crop path and rule set the pipeline applied ("grapevine/spur")
   Tally tally;
   Metrics metrics;
-  StageTimes timing_s;  // grow, render, pipeline, eval
+  StageTimes timing_s;  // grow, render, pipeline, eval (and reach with an arm)
+  // With an arm: the true and proposed cuts with their reachability
+  // (episodes/<i>/cuts.json); null otherwise.
+  Json cuts;
 };
 
 struct ExperimentResult {
@@ -69,7 +72,8 @@ using ProgressFn = std::function<void(int, int, const EpisodeResult&)>;
 // Sees the frames an episode renders, before the pipeline runs on them.
 using DatasetObserver = std::function<void(const sim::Dataset&)>;
 
-// Runs one episode; `figure_dir`, when not empty, receives a picture of it.
+// Runs one episode; `figure_dir`, when not empty, receives a picture of it
+// (and with an arm, episode_<i>_arm.png: the arm at a cut, rendered by MuJoCo).
 EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::filesystem::path& figure_dir,
                          const DatasetObserver& observe = {});
 ExperimentResult RunExperiment(const ExperimentConfig& config, const std::filesystem::path& figure_dir,

@@ -7,6 +7,7 @@
 #include "core/semantic_cloud.h"
 #include "plants/agronomy/plant_graph.h"
 #include "plants/plant_model.h"
+#include "sim/arm/reachability.h"
 
 namespace pb::eval {
 
@@ -16,5 +17,11 @@ namespace pb::eval {
 void WriteEpisodeFigure(const std::filesystem::path& path, const plants::PlantModel& truth,
                         const SemanticCloud& cloud, const std::vector<agronomy::Cut>& pred,
                         double gate);
+
+// Front view of the plant's skeleton with the true cuts (circles) and the
+// proposed cuts (crosses) coloured by their reachability verdict. PNG.
+void WriteReachFigure(const std::filesystem::path& path, const plants::PlantModel& truth,
+                      const std::vector<agronomy::Cut>& pred, const std::vector<sim::CutReach>& truth_reach,
+                      const std::vector<sim::CutReach>& pred_reach);
 
 }  // namespace pb::eval

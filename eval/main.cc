@@ -20,6 +20,7 @@
 #include "eval/experiment.h"
 #include "eval/metrics.h"
 #include "eval/pipeline_command.h"
+#include "eval/reach_command.h"
 #include "eval/reference.h"
 #include "eval/render_command.h"
 #include "eval/report.h"
@@ -180,13 +181,6 @@ int Grow(const std::string& species, uint64_t seed, const std::vector<std::strin
   return 0;
 }
 
-std::vector<agronomy::Cut> ReadCutsFile(const std::string& path) {
-  const Json j = ReadJsonFile(path);
-  if (j.is_array()) return agronomy::CutsFromJson(j, path);
-  if (j.is_object() && j.contains("cuts")) return agronomy::CutsFromJson(j["cuts"], path);
-  throw InputError(path + ": expected a list of cuts or an object with \"cuts\"");
-}
-
 int Eval(const std::string& truth_path, const std::string& pred_path, const std::string& out) {
   const plants::PlantModel truth = plants::ReadPlantJson(truth_path);
   const std::vector<agronomy::Cut> pred = ReadCutsFile(pred_path);
@@ -262,6 +256,14 @@ int Main(int argc, char** argv) {
   ev->add_option("--pred", pred_path, "cuts.json")->required();
   ev->add_option("--out", eval_out, "folder for metrics.json");
 
+  std::string reach_truth, reach_pred, reach_out;
+  std::vector<std::string> reach_args;
+  auto* reach = app.add_subcommand("reach", "the arm's reachability of a plant's true (and proposed) cuts");
+  reach->add_option("--truth", reach_truth, "plant.json")->required();
+  reach->add_option("--pred", reach_pred, "cuts.json (optional)");
+  reach->add_option("args", reach_args, "[arm.* key=value ...] (arm.model defaults to gen3; scene.* too)");
+  reach->add_option("--out", reach_out, "output folder for reach.json and reach.png")->required();
+
   std::string base_path, cur_path, tol_path;
   auto* cmp = app.add_subcommand("compare", "compare two summary.json files; exit 1 on regression");
   cmp->add_option("baseline", base_path, "BASELINE summary.json")->required();
@@ -287,6 +289,7 @@ int Main(int argc, char** argv) {
   if (*pipe) return RunPipelineCommand(pipe_dataset, pipe_args, pipe_out);
   if (*ev) return Eval(truth_path, pred_path, eval_out);
   if (*cmp) return Compare(base_path, cur_path, tol_path);
+  if (*reach) return RunReachCommand(reach_truth, reach_pred, reach_args, reach_out);
   return kExitInput;
 }
 

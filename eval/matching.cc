@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "plants/organ_axis.h"
+
 namespace pb::eval {
 
 std::vector<int> SolveAssignment(const std::vector<std::vector<double>>& cost) {
@@ -110,6 +112,13 @@ CutMatching MatchCuts(const std::vector<agronomy::Cut>& truth,
     for (size_t j = 0; j < np; ++j) out.false_pred.push_back(int(j));
   }
   return out;
+}
+
+bool InsideValidInterval(const plants::Organ& organ, const agronomy::Cut& cut, const Vec3& p,
+                         double tolerance) {
+  if (organ.skeleton.size() < 2) return false;
+  const plants::OrganProjection at = plants::ProjectOntoOrgan(organ, p);
+  return at.s >= cut.valid_s0 && at.s <= cut.valid_s1 && at.distance <= at.radius + tolerance;
 }
 
 }  // namespace pb::eval

@@ -3,7 +3,9 @@
 
 #include <vector>
 
+#include "core/geometry.h"
 #include "plants/agronomy/plant_graph.h"
+#include "plants/plant_model.h"
 
 namespace pb::eval {
 
@@ -30,5 +32,11 @@ struct CutMatching {
 // beyond the gate).
 CutMatching MatchCuts(const std::vector<agronomy::Cut>& truth,
                       const std::vector<agronomy::Cut>& pred, double gate);
+
+// Whether a cut made at `p` severs `organ` inside `cut`'s valid interval:
+// p projects onto the organ's axis within [valid_s0, valid_s1] and lies
+// within the branch surface plus `tolerance` (m).
+bool InsideValidInterval(const plants::Organ& organ, const agronomy::Cut& cut, const Vec3& p,
+                         double tolerance);
 
 }  // namespace pb::eval

@@ -33,6 +33,12 @@ bool HasFrames(const Tally& t) { return t.Count("frames_captured") > 0; }
 bool HasPoses(const Tally& t) { return !t.Samples("pose_error_mm").empty(); }
 bool HasPosePairs(const Tally& t) { return !t.Samples("pose_rpe_mm").empty(); }
 
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? kNaN : sum / double(v.size());
+}
+
 double MeanPerEpisode(const Tally& t, const char* key) {
   return Ratio(t.Count(key), t.Count("episodes_with_frames"), kNaN);
 }
@@ -177,9 +183,41 @@ const std::vector<MetricDef> kTable = {
        return "points of the fused cloud per episode (table 4: points)";
      },
      [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "fused_points"); }, &HasFrames},
+    {"truth_reachable_rate", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string {
+       return "arm: share of true cuts the arm reaches with a collision-free approach (planned from the true cut)";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("reach_truth_reachable"), t.Count("reach_truth_cuts"), kNaN);
+     },
+     &HasArm},
+    {"truth_reach_index_mean", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string {
+       return "arm: mean over true cuts of the reachability index, the share of sampled approaches that work";
+     },
+     [](const Tally& t, const EvalParams&, double) { return Mean(t.Samples("reach_truth_index")); }, &HasArm},
+    {"proposed_reachable_rate", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string {
+       return "arm: share of proposed cuts the arm reaches, planned from the proposed cut, checked in the true scene";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("reach_pred_reachable"), t.Count("reach_pred_cuts"), kNaN);
+     },
+     &HasArm},
+    {"cut_executed_rate", "1", Better::kHigher,
+     [](const EvalParams&, double g) {
+       return "arm: share of true cuts whose matched proposed cut (at " + Mm(g) +
+              ") is reachable and, made at the proposed pose, severs the true organ inside its valid interval";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("cut_executed"), t.Count("reach_truth_cuts"), kNaN);
+     },
+     &HasArm},
 };
 
 }  // namespace
+
+bool HasArm(const Tally& t) { return t.Count("arm_episodes") > 0; }
 
 bool MetricDef::per_gate() const { return name.find("<G>") != std::string::npos; }
 

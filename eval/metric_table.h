@@ -39,6 +39,10 @@ struct MetricDef {
 
 const std::vector<MetricDef>& MetricTable();
 
+// The `present` test of the arm's metrics: tallies with reachability (an
+// arm model other than none).
+bool HasArm(const Tally& tally);
+
 // The entry of a metric name, resolving per-gate names ("cut_f1_5mm");
 // nullptr when no entry has it.
 const MetricDef* FindMetric(const std::string& name);

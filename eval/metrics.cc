@@ -4,7 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/polyline.h"
+#include "core/file_io.h"
+#include "eval/arm_reach.h"
 #include "eval/matching.h"
 #include "eval/metric_table.h"
 #include "eval/trajectory_metrics.h"
@@ -13,23 +14,6 @@ namespace pb::eval {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Whether `p` lies on the organ within [s0, s1] and within the branch
-// surface plus `tolerance`.
-bool InsideValidInterval(const plants::Organ& organ, const agronomy::Cut& cut, const Vec3& p,
-                         double tolerance) {
-  if (organ.skeleton.size() < 2) return false;
-  std::vector<Vec3> pts;
-  std::vector<double> radius;
-  for (const auto& q : organ.skeleton) {
-    pts.emplace_back(q.head<3>());
-    radius.push_back(q.w());
-  }
-  const Polyline axis(std::move(pts));
-  double dist = 0;
-  const double s = axis.Project(p, &dist);
-  return s >= cut.valid_s0 && s <= cut.valid_s1 && dist <= axis.Interpolate(radius, s) + tolerance;
-}
 
 }  // namespace
 
@@ -69,6 +53,13 @@ const std::vector<double>& Tally::Samples(const std::string& key) const {
   static const std::vector<double> kNone;
   const auto it = samples.find(key);
   return it == samples.end() ? kNone : it->second;
+}
+
+std::vector<agronomy::Cut> ReadCutsFile(const std::string& path) {
+  const Json j = ReadJsonFile(path);
+  if (j.is_array()) return agronomy::CutsFromJson(j, path);
+  if (j.is_object() && j.contains("cuts")) return agronomy::CutsFromJson(j["cuts"], path);
+  throw InputError(path + ": expected a list of cuts or an object with \"cuts\"");
 }
 
 Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
@@ -128,6 +119,7 @@ Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params) {
   t.Add(ScorePoses(outcome.X_WC_true, r.poses, r.frame_use));
   t.counts["frames_used"] = double(std::count(r.frame_use.begin(), r.frame_use.end(), pipeline::FrameUse::kUsed));
   t.counts["fused_points"] = double(r.cloud.size());
+  if (outcome.reach) t.Add(ScoreReach(outcome.truth, r.cuts, *outcome.reach, params));
   return t;
 }
 

@@ -40,21 +40,29 @@ struct Tally {
   const std::vector<double>& Samples(const std::string& key) const;  // empty when absent
 };
 
-// What scoring sees of an episode: the truth (plant and camera poses) and
-// what the pipeline made of it. Later inputs (reachability, ...) join here.
+struct EpisodeReach;  // eval/arm_reach.h
+
+// What scoring sees of an episode: the truth (plant and camera poses), what
+// the pipeline made of it, and the arm's reachability of both sets of cuts.
 struct EpisodeOutcome {
   const plants::PlantModel& truth;
   const std::vector<Pose>& X_WC_true;  // per frame; empty when unknown
   const pipeline::PipelineResult& result;
+  const EpisodeReach* reach = nullptr;  // none without an arm (arm.model: none)
 };
 
 // Every tally of an episode: the cut tallies below, the pose and frame
-// tallies (trajectory_metrics.h), fused frames and points.
+// tallies (trajectory_metrics.h), fused frames and points, and with an arm
+// the reachability tallies (arm_reach.h).
 Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params);
 
 // The cut tallies: proposed cuts matched to the truth's at each gate.
 Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut>& pred,
                 const EvalParams& params);
+
+// Proposed cuts from a JSON file: a list of cuts, or an object with "cuts"
+// (cuts.json). InputError naming the file otherwise.
+std::vector<agronomy::Cut> ReadCutsFile(const std::string& path);
 
 // Tally key of the matches at a gate: "tp_10mm".
 std::string MatchesAtGate(double gate_mm);

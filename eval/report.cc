@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "eval/arm_reach.h"
 #include "eval/metric_table.h"
 #include "git_revision.h"  // generated at build time: PB_GIT_REV
 
@@ -65,6 +66,32 @@ std::vector<std::string> TableOrder(const Metrics& m) {
   for (const auto& [k, v] : m)
     if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   return keys;
+}
+
+// The arm's metrics, the reasons table (every true and proposed cut by its
+// verdict) and the per-episode figures of the arm at a cut.
+std::string ArmSection(const ExperimentConfig& config, const ExperimentResult& result) {
+  const sim::ArmParams& arm = config.episode.arm;
+  std::ostringstream os;
+  os << "\n## Arm reachability\n\n"
+     << "Arm `" << arm.model << "`, placement `" << arm.placement << "`, shear opening "
+     << FormatNumber(arm.opening_m * 1e3) << " mm, approach " << FormatNumber(arm.approach_m * 1e3)
+     << " mm, clearance " << FormatNumber(arm.clearance_m * 1e3)
+     << " mm; true and proposed cuts both checked in the true scene. Per-cut details: "
+        "`episodes/<i>/cuts.json`.\n\n| metric | value | definition |\n|---|---|---|\n";
+  for (const MetricDef& def : MetricTable())
+    if (def.present == &HasArm)
+      os << "| " << def.name << " | " << Cell(Get(result.metrics, def.name), 3) << " | "
+         << def.definition(config.eval, config.eval.headline_gate_mm) << " |\n";
+  Tally total;
+  for (const auto& e : result.episodes) total.Add(e.tally);
+  os << "\n| verdict | true cuts | proposed cuts |\n|---|---|---|\n";
+  for (const ReasonCount& r : ReachReasons(total))
+    os << "| " << r.reason << " | " << r.truth << " | " << r.pred << " |\n";
+  os << "\n";
+  for (const auto& e : result.episodes)
+    os << "![episode " << e.index << ", the arm at a cut](figures/episode_" << e.index << "_arm.png)\n";
+  return os.str();
 }
 
 }  // namespace
@@ -206,8 +233,13 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
        << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
        << "](figures/episode_" << e.index << ".png) |\n";
   }
+  if (config.episode.arm.enabled()) os << ArmSection(config, result);
   os << "\n## Metric definitions\n\n";
-  for (const auto& [name, def] : MetricDefinitions(config.eval)) os << "- `" << name << "`: " << def << "\n";
+  for (const auto& [name, def] : MetricDefinitions(config.eval)) {
+    const MetricDef* entry = FindMetric(name);
+    if (entry && entry->present == &HasArm) continue;  // in the arm's section
+    os << "- `" << name << "`: " << def << "\n";
+  }
   os << "\nTotals and rates are over all episodes (counts summed, errors pooled).\n";
   os << "\n## Timing (s, all episodes)\n\n| stage | s |\n|---|---|\n";
   for (const auto& [k, v] : result.timing_s) os << "| " << k << " | " << Num(v, 2) << " |\n";
@@ -222,6 +254,12 @@ void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& con
   WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(result));
   WriteFileAtomic(dir / "timings.csv", TimingsCsv(result));
   WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result, reference));
+  for (const auto& e : result.episodes) {
+    if (e.cuts.is_null()) continue;
+    const std::filesystem::path episode_dir = dir / "episodes" / std::to_string(e.index);
+    std::filesystem::create_directories(episode_dir);
+    WriteFileAtomic(episode_dir / "cuts.json", DumpJson(e.cuts));
+  }
 }
 
 }  // namespace pb::eval

@@ -229,3 +229,46 @@ TEST_F(Cli, GrowPepperWritesItsFilesDeterministicallyAndValidates) {
 }
 
 }  // namespace
+
+namespace {
+
+// `prunebench reach` (issue 12): reach.json and reach.png for a grown
+// plant's cuts (and proposed cuts), the same twice, bad arm.* values exit 2
+// naming the key and write nothing.
+TEST_F(Cli, ReachWritesVerdictsAndRejectsBadArmKeys) {
+  ASSERT_EQ(RunCli("grow grapevine --seed 4 preset=vinum_potted --out " + Out("rv")).code, 0);
+  const std::string plant = Out("rv") + "/plant.json";
+  const pb::Json cuts = pb::ReadJsonFile(plant)["cuts"];
+  const std::string pred = Write("reach_pred.json", cuts.dump());
+  const Result a = RunCli("reach --truth " + plant + " --pred " + pred + " --out " + Out("ra"));
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Result b = RunCli("reach --truth " + plant + " --pred " + pred + " --out " + Out("rb"));
+  ASSERT_EQ(b.code, 0) << b.output;
+  EXPECT_EQ(pb::ReadTextFile(Out("ra") + "/reach.json"), pb::ReadTextFile(Out("rb") + "/reach.json"));
+  EXPECT_TRUE(fs::exists(Out("ra") + "/reach.png"));
+  const pb::Json j = pb::ReadJsonFile(Out("ra") + "/reach.json");
+  ASSERT_EQ(j["truth_cuts"].size(), cuts.size());
+  ASSERT_EQ(j["proposed_cuts"].size(), cuts.size());
+  for (const auto& c : j["truth_cuts"]) {
+    const pb::Json& r = c["reach"];
+    EXPECT_EQ(r["reachable"].get<bool>(), r["reason"].get<std::string>().empty());
+    EXPECT_GE(r["index"].get<double>(), 0.0);
+    EXPECT_LE(r["index"].get<double>(), 1.0);
+  }
+  EXPECT_TRUE(j["metrics"].contains("truth_reachable_rate"));
+  // Proposed cuts at the true positions are the true cuts: the same verdicts.
+  EXPECT_DOUBLE_EQ(j["metrics"]["truth_reachable_rate"].get<double>(),
+                   j["metrics"]["proposed_reachable_rate"].get<double>());
+
+  for (const std::string bad : {"arm.tilt_deg=90", "arm.model=ur10", "arm.placement=orbit", "arm.opening_m=-1"}) {
+    const Result r = RunCli("reach --truth " + plant + " " + bad + " --out " + Out("rbad"));
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find(bad.substr(0, bad.find('='))), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(Out("rbad")));
+  }
+  const Result run = RunCli("run scenes/experiments/smoke.yaml arm.clearance_m=0.5 --out " + Out("rrun"));
+  EXPECT_EQ(run.code, 2) << run.output;
+  EXPECT_NE(run.output.find("arm.clearance_m"), std::string::npos) << run.output;
+}
+
+}  // namespace
