@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,7 @@ struct ArmShape {
 
 struct IkParams {
   double tolerance_m = 1e-4;     // position error accepted
-  double tolerance_rad = 1e-3;   // orientation error accepted
+  double tolerance_rad = 0.05 * std::numbers::pi / 180.0;  // orientation error accepted
   double rotation_weight = 0.2;  // m per rad in err = |e_pos| + w |e_rot|
   int iterations = 200;          // per start
   int restarts = 8;              // random starts after the seed

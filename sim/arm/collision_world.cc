@@ -21,20 +21,8 @@ btTransform ToBt(const Pose& X) {
   return btTransform(basis, btVector3(btScalar(t.x()), btScalar(t.y()), btScalar(t.z())));
 }
 
-btVector3 ToBt(const Vec3f& v) { return btVector3(v.x(), v.y(), v.z()); }
 
-bool IsPlantClass(uint8_t cls) {
-  switch (FromId(cls)) {
-    case SemanticClass::kWire:
-    case SemanticClass::kPost:
-    case SemanticClass::kPot:
-    case SemanticClass::kGround:
-    case SemanticClass::kBackground:
-      return false;
-    default:
-      return true;
-  }
-}
+btVector3 ToBt(const Vec3f& v) { return btVector3(v.x(), v.y(), v.z()); }
 
 // The obstacle's label packed into the object's user index.
 int PackLabel(uint8_t cls, uint16_t instance) { return int(cls) | (int(instance) << 8); }
@@ -64,6 +52,14 @@ struct FirstContact : btCollisionWorld::ContactResultCallback {
     return 0;
   }
 };
+
+// Whether the ball (c, r) meets any workspace ball.
+bool InWorkspace(const Workspace& workspace, const Vec3f& c, float r) {
+  if (workspace.empty()) return true;
+  for (const Eigen::Vector4d& w : workspace)
+    if ((c.cast<double>() - w.head<3>()).norm() <= w.w() + r) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -106,17 +102,24 @@ struct CollisionWorld::Impl {
   }
 };
 
-CollisionWorld::CollisionWorld(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+CollisionWorld::CollisionWorld(const Scene& scene, const Workspace& workspace) : impl_(std::make_unique<Impl>()) {
   Impl& im = *impl_;
   im.world = std::make_unique<btCollisionWorld>(&im.dispatcher, &im.broadphase, &im.config);
   for (const Tube& t : scene.tubes)
     for (size_t k = 0; k + 1 < t.points.size(); ++k) {
       const Eigen::Vector4f &a = t.points[k], &b = t.points[k + 1];
-      im.AddSegment(a.head<3>(), b.head<3>(), 0.5f * (a.w() + b.w()), t.cls, t.instance);
+      const float r = 0.5f * (a.w() + b.w());
+      const Vec3f mid = 0.5f * (a.head<3>() + b.head<3>());
+      if (InWorkspace(workspace, mid, 0.5f * (b.head<3>() - a.head<3>()).norm() + r))
+        im.AddSegment(a.head<3>(), b.head<3>(), r, t.cls, t.instance);
     }
-  for (const Sphere& s : scene.spheres) im.AddSegment(s.center, s.center, s.radius, s.cls, s.instance);
+  for (const Sphere& s : scene.spheres)
+    if (InWorkspace(workspace, s.center, s.radius)) im.AddSegment(s.center, s.center, s.radius, s.cls, s.instance);
   for (const Mesh& m : scene.meshes) {
     if (m.vertices.empty()) continue;
+    Eigen::AlignedBox3f box;
+    for (const Vec3f& v : m.vertices) box.extend(v);
+    if (!InWorkspace(workspace, box.center(), 0.5f * box.diagonal().norm())) continue;
     // The ground plane (a flat quad) as a plane: cheaper than a hull that
     // every query overlaps.
     const bool flat = std::all_of(m.vertices.begin(), m.vertices.end(),
@@ -169,7 +172,7 @@ CollisionHit CollisionWorld::Check(const std::vector<ArmShape>& shapes, const Po
     out.hit = true;
     out.cls = uint8_t(cb.label & 0xff);
     out.instance = uint16_t(cb.label >> 8);
-    const bool neighbour = out.instance == 0 && IsPlantClass(out.cls);
+    const bool neighbour = out.instance == 0 && IsPlantClass(FromId(out.cls));
     out.name = neighbour ? "neighbour" : std::string(ClassName(FromId(out.cls)));
     return out;
   }

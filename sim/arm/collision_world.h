@@ -25,9 +25,15 @@ struct CollisionHit {
   std::string name;
 };
 
+// A ball [x, y, z, radius] the arm can reach into.
+using Workspace = std::vector<Eigen::Vector4d>;
+
 class CollisionWorld {
  public:
-  explicit CollisionWorld(const Scene& scene);
+  // The primitives of `scene` that reach into one of the `workspace` balls
+  // (all of them when it is empty): what lies beyond can never touch the
+  // arm, and a row of neighbours costs setup time and broadphase work.
+  explicit CollisionWorld(const Scene& scene, const Workspace& workspace = {});
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;

@@ -14,6 +14,7 @@ namespace pb::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+constexpr double kLinkMargin = 0.1;  // m, beyond any link's or the shear's half width
 double Rad(double deg) { return deg * kPi / 180.0; }
 
 // Stages an approach can fail at, furthest last.
@@ -127,12 +128,22 @@ Reachability::Reachability(const ArmParams& params, const Scene& scene, const pl
     : params_(params), truth_(truth) {
   PB_CHECK(params.enabled(), "reachability needs an arm model");
   arm_ = std::make_unique<ArmKinematics>(params.model, params.shear());
-  world_ = std::make_unique<CollisionWorld>(scene);
   const double yaw = params.base[3];
   if (params.placement == "per_region")
     for (const auto& region : truth.regions)
       stops_.push_back(BasePose(region.anchor.x(), region.anchor.y() + params.region_offset_m,
                                 params.region_height_m, yaw));
+  // What the arm can touch from its bases: the shoulder's reach plus the
+  // shoulder's offset, the thickest link and the clearance.
+  const double radius = arm_->shoulder().norm() + arm_->reach() + kLinkMargin + params.clearance_m;
+  Workspace workspace;
+  for (const Pose& X_WB : stops_) workspace.emplace_back(X_WB.translation().x(), X_WB.translation().y(),
+                                                         X_WB.translation().z(), radius);
+  if (stops_.empty()) {
+    const Vec3 b = BaseFor(Vec3::Zero()).translation();
+    workspace.emplace_back(b.x(), b.y(), b.z(), radius);
+  }
+  world_ = std::make_unique<CollisionWorld>(scene, workspace);
 }
 
 Reachability::~Reachability() = default;

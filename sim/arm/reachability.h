@@ -44,10 +44,11 @@ struct ArmParams {
   int tilt_count = 4;           // tilted normals around the axis (besides the untilted one)
   int path_steps = 3;           // poses checked along the straight approach (after the pre-cut pose)
   double opening_m = 0.020;     // shear opening: the thickest branch it can cut
-  double ik_tolerance_m = 1e-4;
-  double ik_tolerance_deg = 0.05;
-  int ik_iterations = 100;
-  int ik_restarts = 3;
+  // IK acceptance and effort; the defaults are IkParams'.
+  double ik_tolerance_m = IkParams{}.tolerance_m;
+  double ik_tolerance_deg = 0.05;  // IkParams' tolerance_rad
+  int ik_iterations = IkParams{}.iterations;
+  int ik_restarts = IkParams{}.restarts;
 
   template <class A>
   void Visit(A& a) {

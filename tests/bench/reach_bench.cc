@@ -1,6 +1,7 @@
 // Arm reachability (issue 12): one cut with the default approach sampling,
 // and all true cuts of a vine, in the VINUM setting (Gen3, fixed base in
-// front of a potted vine) and a field vine (UR5e, per_region stops).
+// front of a potted vine) and a field vine (UR5e, per_region stops), each
+// in its scene with neighbours and trellis.
 #include <benchmark/benchmark.h>
 
 #include "core/rng.h"
@@ -23,8 +24,14 @@ Setting MakeSetting(bool vinum) {
   plants::GrapevineParams vine;
   if (vinum) vine.ApplyPreset("vinum_potted");
   s.plant = plants::GrowGrapevine(vine, agronomy::PruningRules{}, 3);
-  SceneParams scene;
-  s.scene = AssembleScene(scene, s.plant);
+  // The episode's scene: the default neighbours (a vine either side in the
+  // rows in front and behind) and the trellis.
+  const SceneParams scene;
+  Neighbours neighbours;
+  uint64_t seed = 100;
+  for (const Vec3& offset : NeighbourOffsets(scene, s.plant))
+    neighbours.push_back(plants::Translated(plants::GrowGrapevine(vine, agronomy::PruningRules{}, seed++), offset));
+  s.scene = AssembleScene(scene, s.plant, neighbours);
   s.arm.model = vinum ? "gen3" : "ur5e";
   s.arm.placement = vinum ? "fixed" : "per_region";
   return s;
