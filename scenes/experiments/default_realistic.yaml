@@ -22,3 +22,8 @@ trajectory:
   distance: 0.40
   views_per_region: 6
 reference: ideal_sensors
+# A UR5e on a platform that stops in front of each pruning region (the
+# common field-robot arm): the cuts' reachability (README "Arm reachability").
+arm:
+  model: ur5e
+  placement: per_region

@@ -30,3 +30,9 @@ trajectory:
   distance: 0.30
   frame_rate: 1.0
 reference: ideal_sensors
+# The paper's Kinova Gen3 7-DoF on a fixed base 45 cm in front of the potted
+# vine, 70 cm up, facing it: the cuts' reachability (README "Arm reachability").
+arm:
+  model: gen3
+  placement: fixed
+  base: [0.0, 0.45, 0.70, -90.0]

@@ -36,3 +36,8 @@ trajectory:
   speed: 0.15
   frame_rate: 1.0
 reference: ideal_sensors
+# A UR5e on a platform that stops in front of each pruning region (the
+# common field-robot arm): the cuts' reachability (README "Arm reachability").
+arm:
+  model: ur5e
+  placement: per_region
