@@ -27,9 +27,9 @@ btVector3 ToBt(const Vec3f& v) { return btVector3(v.x(), v.y(), v.z()); }
 // The obstacle's label packed into the object's user index.
 int PackLabel(uint8_t cls, uint16_t instance) { return int(cls) | (int(instance) << 8); }
 
-// Keeps the first contact within the clearance that the filter allows.
+// Keeps the first contact (penetration of the grown query shape) that the
+// filter allows.
 struct FirstContact : btCollisionWorld::ContactResultCallback {
-  double clearance = 0.0;
   const std::vector<uint16_t>* skip = nullptr;  // instances exempt for this shape
   bool hit = false;
   int label = 0;
@@ -43,7 +43,7 @@ struct FirstContact : btCollisionWorld::ContactResultCallback {
   }
   btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
                            const btCollisionObjectWrapper* b, int, int) override {
-    if (cp.getDistance() >= btScalar(clearance)) return 0;
+    if (cp.getDistance() >= 0) return 0;
     // The obstacle is whichever object is not the query's.
     const btCollisionObject* obstacle = b->getCollisionObject()->getUserIndex() >= 0 ? b->getCollisionObject()
                                                                                     : a->getCollisionObject();
@@ -151,21 +151,25 @@ CollisionHit CollisionWorld::Check(const std::vector<ArmShape>& shapes, const Po
   for (auto it = shapes.rbegin(); it != shapes.rend(); ++it) {
     const ArmShape& s = *it;
     if (s.base) continue;
+    // The shape grown by the clearance and tested for contact: Bullet's
+    // broadphase looks only at overlapping boxes, so a distance threshold
+    // alone would miss obstacles just outside the shape's own box. (A grown
+    // box has sharp corners: up to (sqrt(3) - 1) clearance conservative there.)
     std::unique_ptr<btCollisionShape> shape;
     btTransform X = ToBt(X_WB * s.X_BS);
+    const btScalar c = btScalar(clearance);
     if (s.kind == ArmShape::Kind::kBox) {
-      shape = std::make_unique<btBoxShape>(
-          btVector3(btScalar(s.half_extents.x()), btScalar(s.half_extents.y()), btScalar(s.half_extents.z())));
+      shape = std::make_unique<btBoxShape>(btVector3(btScalar(s.half_extents.x()) + c,
+                                                     btScalar(s.half_extents.y()) + c,
+                                                     btScalar(s.half_extents.z()) + c));
     } else {
-      shape = std::make_unique<btCapsuleShapeZ>(btScalar(s.radius), btScalar(2 * s.half_length));
+      shape = std::make_unique<btCapsuleShapeZ>(btScalar(s.radius) + c, btScalar(2 * s.half_length));
     }
     btCollisionObject query;
     query.setCollisionShape(shape.get());
     query.setWorldTransform(X);
     query.setUserIndex(-1);
     FirstContact cb;
-    cb.clearance = clearance;
-    cb.m_closestDistanceThreshold = btScalar(clearance);
     cb.skip = s.jaw ? &slot_instances : nullptr;
     impl_->world->contactTest(&query, cb);
     if (!cb.hit) continue;

@@ -109,6 +109,7 @@ Json CutReachToJson(const CutReach& r) {
   Json j;
   j["reachable"] = r.reachable;
   j["reason"] = r.reason;
+  if (r.reason.rfind("collision_", 0) == 0) j["blocking_organ"] = r.blocking_organ;
   j["index"] = r.index;
   j["samples"] = r.samples;
   j["successes"] = r.successes;
@@ -189,6 +190,7 @@ CutReach Reachability::Evaluate(const agronomy::Cut& cut, bool true_cut, Rng& rn
   int furthest = 0;
   std::map<std::string, int> collisions;
   std::vector<std::string> collision_order;
+  std::map<std::string, std::map<int, int>> blockers;  // class -> organ -> count
   auto collide = [&](const JointVector& q) {
     return world_->Check(arm_->Shapes(q), out.X_WB, params_.clearance_m, slot);
   };
@@ -215,9 +217,11 @@ CutReach Reachability::Evaluate(const agronomy::Cut& cut, bool true_cut, Rng& rn
           if (furthest < kCollision) {
             collisions.clear();
             collision_order.clear();
+            blockers.clear();
           }
           furthest = kCollision;
           if (collisions[hit.name]++ == 0) collision_order.push_back(hit.name);
+          ++blockers[hit.name][int(hit.instance) - 1];
         }
         continue;
       }
@@ -253,6 +257,9 @@ CutReach Reachability::Evaluate(const agronomy::Cut& cut, bool true_cut, Rng& rn
       for (const std::string& c : collision_order)
         if (collisions[c] > collisions[top]) top = c;
       out.reason = "collision_" + top;
+      int most = 0;
+      for (const auto& [organ, count] : blockers[top])
+        if (count > most) most = count, out.blocking_organ = organ;
     } else {
       out.reason = kReasonJointLimits;
     }

@@ -91,6 +91,10 @@ struct CutReach {
   // furthest (joint_limits < collision_<class> < approach_blocked), the
   // most frequent collision class among those.
   std::string reason;
+  // With a collision_<class> reason: the true organ that blocked most often
+  // (-1 for the trellis, the ground, neighbours); it may be the cut branch
+  // itself, bending into the shear's body.
+  int blocking_organ = -1;
   int samples = 0;     // approaches sampled
   int successes = 0;   // approaches that work
   double index = 0.0;  // successes / samples

@@ -217,6 +217,52 @@ struct ArmHolder {
   }
 };
 
+// Clearance is a distance: a wire 4 mm from a box counts at 5 mm clearance
+// and not at 3 mm, beside a box face and beyond the box's bounding box.
+TEST(CollisionWorld, ClearanceIsTheDistanceToTheShape) {
+  for (const double gap : {0.004, 0.006}) {
+    Scene scene;
+    Tube wire;
+    wire.points = {Eigen::Vector4f(-1.0f, 0.0f, float(0.02 + gap + 0.001), 0.001f),
+                   Eigen::Vector4f(1.0f, 0.0f, float(0.02 + gap + 0.001), 0.001f)};
+    wire.cls = ToId(SemanticClass::kWire);
+    scene.tubes.push_back(wire);
+    const CollisionWorld world(scene);
+    ArmShape box;
+    box.kind = ArmShape::Kind::kBox;
+    box.half_extents = Vec3(0.03, 0.03, 0.02);
+    const CollisionHit at5 = world.Check({box}, Pose::Identity(), 0.005, {});
+    const CollisionHit at3 = world.Check({box}, Pose::Identity(), 0.003, {});
+    EXPECT_EQ(at5.hit, gap < 0.005) << "gap " << gap;
+    EXPECT_FALSE(at3.hit) << "gap " << gap;
+    if (at5.hit) {
+      EXPECT_EQ(at5.name, "wire");
+    }
+  }
+}
+
+// The cut branch may sit against the jaws (in the blade slot), never
+// against the shear's body or the links.
+TEST(CollisionWorld, TheCutBranchIsExemptOnlyAtTheJaws) {
+  Scene scene;
+  Tube cane;
+  cane.points = {Eigen::Vector4f(-0.2f, 0.0f, 0.022f, 0.004f), Eigen::Vector4f(0.2f, 0.0f, 0.022f, 0.004f)};
+  cane.cls = ToId(SemanticClass::kCane);
+  cane.instance = 5;
+  scene.tubes.push_back(cane);
+  const CollisionWorld world(scene);
+  ArmShape part;
+  part.kind = ArmShape::Kind::kBox;
+  part.half_extents = Vec3(0.01, 0.01, 0.02);
+  part.jaw = true;
+  EXPECT_FALSE(world.Check({part}, Pose::Identity(), 0.005, {5}).hit);
+  EXPECT_TRUE(world.Check({part}, Pose::Identity(), 0.005, {6}).hit);
+  part.jaw = false;
+  const CollisionHit body = world.Check({part}, Pose::Identity(), 0.005, {5});
+  EXPECT_TRUE(body.hit);
+  EXPECT_EQ(body.name, "cane");
+}
+
 TEST(ArmParams, BadValuesNameTheKey) {
   using Holder = ArmHolder;
   auto message = [](const std::vector<std::string>& overrides) -> std::string {
