@@ -6,30 +6,13 @@
 #include <gtest/gtest.h>
 
 #include "eval/metric_table.h"
+#include "tests/eval/cane_plant.h"
 
 namespace pb::eval {
 namespace {
 
 // A cane with two true cuts, each valid over +-5 mm.
-plants::PlantModel TwoCutCane() {
-  plants::PlantModel p;
-  plants::Organ cane;
-  cane.id = 0;
-  cane.cls = SemanticClass::kCane;
-  for (int i = 0; i <= 10; ++i) cane.skeleton.push_back({0, 0, 0.01 * i, 0.004});
-  p.organs.push_back(cane);
-  for (int k = 0; k < 2; ++k) {
-    agronomy::Cut c;
-    c.id = k;
-    c.organ = 0;
-    c.s = 0.03 + 0.04 * k;
-    c.position = {0, 0, c.s};
-    c.valid_s0 = c.s - 0.005;
-    c.valid_s1 = c.s + 0.005;
-    p.cuts.push_back(c);
-  }
-  return p;
-}
+plants::PlantModel TwoCutCane() { return testing::VerticalCane({0.03, 0.07}); }
 
 sim::CutReach Verdict(bool reachable, const std::string& reason = "") {
   sim::CutReach r;

@@ -6,28 +6,15 @@
 
 #include "eval/compare.h"
 #include "eval/metric_table.h"
+#include "tests/eval/cane_plant.h"
 
 namespace pb::eval {
 namespace {
 
+// Cuts at 10, 30, 50 and 70 mm; the first a base-bud cut.
 plants::PlantModel OneCanePlant() {
-  plants::PlantModel p;
-  plants::Organ cane;
-  cane.id = 0;
-  cane.cls = SemanticClass::kCane;
-  for (int i = 0; i <= 10; ++i) cane.skeleton.push_back({0, 0, 0.01 * i, 0.004});
-  p.organs.push_back(cane);
-  for (int k = 0; k < 4; ++k) {
-    agronomy::Cut c;
-    c.id = k;
-    c.organ = 0;
-    c.type = k == 0 ? agronomy::CutType::kBaseBud : agronomy::CutType::kSpur;
-    c.s = 0.02 * k + 0.01;
-    c.position = {0, 0, c.s};
-    c.valid_s0 = c.s - 0.005;
-    c.valid_s1 = c.s + 0.005;
-    p.cuts.push_back(c);
-  }
+  plants::PlantModel p = testing::VerticalCane({0.01, 0.03, 0.05, 0.07});
+  p.cuts[0].type = agronomy::CutType::kBaseBud;
   return p;
 }
 
