@@ -116,11 +116,12 @@ void WriteArmFigure(const std::filesystem::path& path, const sim::Scene& scene, 
   both.meshes.insert(both.meshes.end(), arm.meshes.begin(), arm.meshes.end());
   // From behind the robot, to one side and above, at the base and the cut.
   const Vec3 base = shown->X_WB.translation();
-  const Vec3 mid = 0.5 * (base + cut_point);
+  // Aimed a little above the middle: the canes rise above the cuts.
+  const Vec3 mid = 0.5 * (base + cut_point) + Vec3(0, 0, 0.15);
   const double span = std::max(0.6, (base - cut_point).norm());
-  const Vec3 eye = mid + span * Vec3(1.0, 2.0, 0.9);
+  const Vec3 eye = mid + span * Vec3(1.2, 2.4, 0.8);
   const CameraIntrinsics camera =
-      CameraIntrinsics::FromHfov(640, 480, 55.0 * std::numbers::pi / 180.0, 0.05, 10.0 * span);
+      CameraIntrinsics::FromHfov(640, 480, 65.0 * std::numbers::pi / 180.0, 0.05, 10.0 * span);
   sim::MujocoRenderer renderer(both, camera);
   WritePng(path, renderer.Render(LookAt(eye, mid)).rgb);
 }
