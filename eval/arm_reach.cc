@@ -28,6 +28,25 @@ Json CutsWithReach(const std::vector<agronomy::Cut>& cuts, const std::vector<sim
   return out;
 }
 
+// The primitives of `scene` within `radius` of `centre` (a tube by its
+// points): the picture needs the vine and its surroundings, not the rows far
+// behind, which cost MuJoCo most of its time.
+sim::Scene Around(const sim::Scene& scene, const Vec3& centre, double radius) {
+  const Eigen::Vector3f c = centre.cast<float>();
+  const float r = float(radius);
+  sim::Scene out;
+  for (const sim::Tube& t : scene.tubes)
+    if (std::any_of(t.points.begin(), t.points.end(), [&](const Eigen::Vector4f& p) { return (p.head<3>() - c).norm() < r; }))
+      out.tubes.push_back(t);
+  for (const sim::Sphere& s : scene.spheres)
+    if ((s.center - c).norm() < r) out.spheres.push_back(s);
+  for (const sim::Mesh& m : scene.meshes)
+    if (m.cls == ToId(SemanticClass::kGround) ||
+        std::any_of(m.vertices.begin(), m.vertices.end(), [&](const Vec3f& v) { return (v - c).norm() < r; }))
+      out.meshes.push_back(m);
+  return out;
+}
+
 }  // namespace
 
 EpisodeReach ReachCuts(const sim::Reachability& reach, const plants::PlantModel& truth,
@@ -110,15 +129,15 @@ void WriteArmFigure(const std::filesystem::path& path, const sim::Scene& scene, 
   if (!shown && !result.truth.empty()) shown = &result.truth.front(), cut_point = truth.cuts.front().position;
   if (!shown) return;
   const sim::JointVector q = shown->reachable ? shown->q : reach.kinematics().home();
-  sim::Scene both = scene;
+  const Vec3 base = shown->X_WB.translation();
+  const double span = std::max(0.6, (base - cut_point).norm());
+  sim::Scene both = Around(scene, 0.5 * (base + cut_point), 3.0 * span);
   const sim::Scene arm = sim::ArmScene(reach.kinematics(), q, shown->X_WB, ToId(SemanticClass::kInvalid));
   both.tubes.insert(both.tubes.end(), arm.tubes.begin(), arm.tubes.end());
   both.meshes.insert(both.meshes.end(), arm.meshes.begin(), arm.meshes.end());
-  // From behind the robot, to one side and above, at the base and the cut.
-  const Vec3 base = shown->X_WB.translation();
-  // Aimed a little above the middle: the canes rise above the cuts.
+  // From behind the robot, to one side and above, at the base and the cut,
+  // aimed a little above the middle: the canes rise above the cuts.
   const Vec3 mid = 0.5 * (base + cut_point) + Vec3(0, 0, 0.15);
-  const double span = std::max(0.6, (base - cut_point).norm());
   const Vec3 eye = mid + span * Vec3(1.2, 2.4, 0.8);
   const CameraIntrinsics camera =
       CameraIntrinsics::FromHfov(640, 480, 65.0 * std::numbers::pi / 180.0, 0.05, 10.0 * span);

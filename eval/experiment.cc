@@ -54,10 +54,12 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::f
     if (!figure_dir.empty())
       WriteEpisodeFigure(figure_dir / ("episode_" + std::to_string(index) + ".png"), plant, result.cloud,
                          result.cuts, config.eval.headline_gate_mm * 1e-3);
+    // The MuJoCo picture of the arm: a figure like the one above, timed
+    // with it (about 0.7 s for a vine with neighbours), not as reach.
+    if (reach && !figure_dir.empty())
+      WriteArmFigure(figure_dir / ("episode_" + std::to_string(index) + "_arm.png"), episode.scene, *arm, plant,
+                     result.cuts, *reach);
   }
-  if (reach && !figure_dir.empty())
-    WriteArmFigure(figure_dir / ("episode_" + std::to_string(index) + "_arm.png"), episode.scene, *arm, plant,
-                   result.cuts, *reach);
   return ep;
 }
 
