@@ -22,3 +22,6 @@ target_link_libraries(bench_mujoco PRIVATE prunebench::sim prunebench::plants be
 add_executable(bench_episode_pipeline episode_pipeline_bench.cc)
 target_link_libraries(bench_episode_pipeline PRIVATE prunebench::eval benchmark::benchmark_main)
 target_compile_definitions(bench_episode_pipeline PRIVATE PB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Arm reachability: ms per cut and per vine (issue 12).
+add_executable(bench_reach reach_bench.cc)
+target_link_libraries(bench_reach PRIVATE prunebench::sim prunebench::plants benchmark::benchmark_main)
