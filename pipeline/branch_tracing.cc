@@ -10,28 +10,13 @@
 #include <utility>
 
 #include "pipeline/axis_frames.h"
+#include "pipeline/disjoint_sets.h"
 #include "pipeline/neighbors.h"
 
 namespace pb::pipeline {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct DisjointSets {
-  std::vector<int> parent;
-  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int Find(int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void Union(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 // The trace's graph nodes: centroids of a voxel grid of half a slice.
 struct VoxelNodes {

@@ -3,28 +3,11 @@
 #include <algorithm>
 #include <numeric>
 
+#include "pipeline/disjoint_sets.h"
 #include "pipeline/neighbors.h"
 
 namespace pb::pipeline {
 namespace {
-
-// Union-find with path halving; the smaller index becomes the root so that
-// labels do not depend on the order pairs are visited.
-struct DisjointSets {
-  std::vector<uint32_t> parent;
-  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t Find(uint32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void Union(uint32_t a, uint32_t b) {
-    a = Find(a);
-    b = Find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 struct Group {
   std::vector<uint32_t> members;  // cloud indices, ascending
