@@ -1,14 +1,18 @@
 // Pipeline benchmarks on synthetic inputs (no sim/ or plants/ code):
 // back-projection + fusion of one labelled 640x480 frame into a grid that
 // already holds a vine's worth of points, and clustering + organ graph of a
-// synthetic vine-sized cloud.
+// synthetic vine-sized cloud, and HDBSCAN (VINUM's clustering) of that cloud.
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cmath>
 
 #include "core/rng.h"
 #include "pipeline/backproject.h"
 #include "pipeline/clustering.h"
+#include "pipeline/hdbscan.h"
 #include "pipeline/organ_graph.h"
 #include "pipeline/voxel_fusion.h"
 
@@ -68,8 +72,11 @@ BENCHMARK(BM_BackprojectAndFuseFrame)->Unit(benchmark::kMillisecond);
 
 // A synthetic vine's fused cloud: a cordon along x, spurs on it, each with
 // two canes (with node swellings) sampled on their camera-facing half at
-// 1 mm, about what fusion of a 40-60 frame scan gives.
-SemanticCloud VineCloud() {
+// 1 mm, about what fusion of a 40-60 frame scan gives. The default takes of
+// each ring only the half-ring 0..pi of the tube's own frame, and of that
+// what faces the camera (+y), about a quarter of the surface; `facing_half`
+// takes the whole camera-facing half (twice the points).
+SemanticCloud VineCloud(bool facing_half = false) {
   SemanticCloud cloud;
   Rng rng(3);
   const auto add_tube = [&](const Vec3& a, const Vec3& b, double r, SemanticClass cls,
@@ -81,7 +88,7 @@ SemanticCloud VineCloud() {
       bool in_node = false;
       for (double ns : nodes_s) in_node |= std::abs(s - ns) < 0.004;
       const int around = int(std::ceil(M_PI * r / 0.001));
-      for (int k = 0; k <= around; ++k) {
+      for (int k = 0; k <= (facing_half ? 2 * around - 1 : around); ++k) {
         const double ang = M_PI * k / around;
         const Vec3 normal = std::cos(ang) * u + std::sin(ang) * v;
         if (normal.y() < 0) continue;
@@ -118,6 +125,41 @@ void BM_ClusterAndGraph(benchmark::State& state) {
   state.counters["organs"] = double(organs);
 }
 BENCHMARK(BM_ClusterAndGraph)->Unit(benchmark::kMillisecond);
+
+// HDBSCAN of the synthetic vine's camera-facing half at two min_points:
+// arg 1 = 0 clusters every point at once (the hardest case, one tree over
+// the whole cloud), 1 the cane class alone (VINUM clusters per class). The
+// peak resident size shows there is no n x n matrix (at 10^5 points one
+// would take tens of GB).
+void BM_HdbscanVine(benchmark::State& state) {
+  const SemanticCloud cloud = VineCloud(/*facing_half=*/true);
+  const bool canes_only = state.range(1) == 1;
+  std::vector<Vec3f> points;
+  for (const SemanticPoint& p : cloud)
+    if (!canes_only || p.cls == ToId(SemanticClass::kCane)) points.push_back(p.p);
+  HdbscanParams params;
+  params.min_points = int(state.range(0));
+  int clusters = 0;
+  size_t noise = 0;
+  for (auto _ : state) {
+    const std::vector<int> labels = Hdbscan(points, params);
+    clusters = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
+    noise = size_t(std::count(labels.begin(), labels.end(), -1));
+    benchmark::DoNotOptimize(labels.data());
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["points"] = double(points.size());
+  state.counters["clusters"] = clusters;
+  state.counters["noise_share"] = double(noise) / double(points.size());
+  state.counters["max_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_HdbscanVine)
+    ->Args({10, 0})
+    ->Args({30, 0})
+    ->Args({10, 1})
+    ->Args({30, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pb::pipeline
