@@ -56,13 +56,12 @@ class KdTree {
   const Vec3f& point(uint32_t k) const { return pos_[k]; }
   size_t size() const { return pos_.size(); }
 
+  // Squared distance from q to the node's box, summed as SquaredDistance:
+  // each gap rounds to at most the coordinate difference of any point in the
+  // box, so the bound is exact, not just up to rounding.
   static float BoxDistance2(const Node& n, const Vec3f& q) {
-    float d2 = 0;
-    for (int a = 0; a < 3; ++a) {
-      const float gap = std::max({n.lo[a] - q[a], q[a] - n.hi[a], 0.0f});
-      d2 += gap * gap;
-    }
-    return d2;
+    const Vec3f gap = (n.lo - q).cwiseMax(q - n.hi).cwiseMax(0.0f);
+    return SquaredDistance(gap, Vec3f::Zero());
   }
 
  private:
@@ -112,10 +111,11 @@ std::vector<float> TreeCoreDistances(const KdTree& tree, int k) {
     heap.clear();
     const auto search = [&](auto&& self, int32_t id) -> void {
       const KdTree::Node& n = nodes[id];
-      if (heap.size() == size_t(k) && KdTree::BoxDistance2(n, p) > heap.front()) return;
+      // A point enters the heap only when strictly nearer than its top.
+      if (heap.size() == size_t(k) && KdTree::BoxDistance2(n, p) >= heap.front()) return;
       if (n.left < 0) {
         for (uint32_t j = n.begin; j < n.end; ++j) {
-          const float d2 = (tree.point(j) - p).squaredNorm();
+          const float d2 = SquaredDistance(tree.point(j), p);
           if (heap.size() < size_t(k)) {
             heap.push_back(d2);
             std::push_heap(heap.begin(), heap.end());
@@ -159,14 +159,18 @@ std::vector<WeightedEdge> TreeBoruvka(const KdTree& tree, const std::vector<floa
   if (n < 2) return edges;
   edges.reserve(n - 1);
 
-  // Smallest core distance below each node (fixed).
+  // Smallest core distance and smallest original index below each node.
   std::vector<float> node_core(nodes.size());
+  std::vector<uint32_t> node_index(nodes.size());
   for (size_t id = nodes.size(); id-- > 0;) {
     const KdTree::Node& nd = nodes[id];
     if (nd.left < 0) {
       node_core[id] = *std::min_element(core.begin() + nd.begin, core.begin() + nd.end);
+      node_index[id] = ~0u;
+      for (uint32_t j = nd.begin; j < nd.end; ++j) node_index[id] = std::min(node_index[id], tree.index(j));
     } else {
       node_core[id] = std::min(node_core[nd.left], node_core[nd.right]);
+      node_index[id] = std::min(node_index[nd.left], node_index[nd.right]);
     }
   }
 
@@ -177,8 +181,6 @@ std::vector<WeightedEdge> TreeBoruvka(const KdTree& tree, const std::vector<floa
   std::vector<WeightedEdge> best(n);
   std::vector<uint32_t> pos_of(n);  // original index -> tree position
   for (uint32_t k = 0; k < n; ++k) pos_of[tree.index(k)] = k;
-  // Float rounding of the box bound must not prune an edge of equal weight.
-  constexpr float kSlack = 1.0f - 1e-6f;
 
   while (edges.size() + 1 < n) {
     for (size_t id = nodes.size(); id-- > 0;) {
@@ -204,13 +206,21 @@ std::vector<WeightedEdge> TreeBoruvka(const KdTree& tree, const std::vector<floa
       const auto search = [&](auto&& self, int32_t id) -> void {
         const KdTree::Node& nd = nodes[id];
         if (node_comp[id] == int64_t(c)) return;
+        // Lower bound of every edge from q into the node: its weight, and
+        // (for equal weights, which are common: max(core_q, core_j) often
+        // wins) its index pair. Without the pair, duplicate points would
+        // make every query scan all of them.
         const float bound =
             std::max({core_q, node_core[id], std::sqrt(KdTree::BoxDistance2(nd, p))});
-        if (bound * kSlack > bc.weight) return;
+        if (bound > bc.weight) return;
+        if (bound == bc.weight) {
+          const uint32_t m = node_index[id];
+          if (!(WeightedEdge{bound, std::min(iq, m), std::max(iq, m)} < bc)) return;
+        }
         if (nd.left < 0) {
           for (uint32_t j = nd.begin; j < nd.end; ++j) {
             if (comp[j] == c) continue;
-            const float d = std::sqrt((tree.point(j) - p).squaredNorm());
+            const float d = std::sqrt(SquaredDistance(tree.point(j), p));
             WeightedEdge e;
             e.weight = std::max({d, core_q, core[j]});
             if (e.weight > bc.weight) continue;

@@ -64,11 +64,20 @@ inline bool operator<(const WeightedEdge& x, const WeightedEdge& y) {
   return x.b < y.b;
 }
 
+// Squared distance summed in a fixed order, x then y then z: the k-d tree's
+// box bounds are summed the same way, so a bound never exceeds the distance
+// of a point in the box, even in the last bit (Eigen's squaredNorm
+// associates differently).
+inline float SquaredDistance(const Vec3f& p, const Vec3f& q) {
+  const float dx = p.x() - q.x(), dy = p.y() - q.y(), dz = p.z() - q.z();
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
 // Mutual reachability distance max(core_a, core_b, |p_a - p_b|), in float as
 // the spanning tree computes it.
 inline float MutualReachability(const std::vector<Vec3f>& points, const std::vector<float>& core,
                                 uint32_t a, uint32_t b) {
-  const float d = std::sqrt((points[a] - points[b]).squaredNorm());
+  const float d = std::sqrt(SquaredDistance(points[a], points[b]));
   return std::max(d, std::max(core[a], core[b]));
 }
 

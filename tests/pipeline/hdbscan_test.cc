@@ -177,7 +177,7 @@ std::vector<float> BruteCore(const std::vector<Vec3f>& pts, int k) {
   std::vector<float> core;
   for (const Vec3f& p : pts) {
     std::vector<float> d2;
-    for (const Vec3f& q : pts) d2.push_back((q - p).squaredNorm());
+    for (const Vec3f& q : pts) d2.push_back(SquaredDistance(q, p));
     std::sort(d2.begin(), d2.end());
     core.push_back(std::sqrt(d2[std::min<size_t>(k, pts.size()) - 1]));
   }
@@ -215,6 +215,16 @@ TEST(Hdbscan, SpanningTreeEqualsBruteForcePrim) {
     }
     EXPECT_EQ(w_fast, w_brute) << "trial " << trial;
   }
+}
+
+// Duplicate points (an unvoxelised cloud) make most weights equal: the
+// index-pair bound keeps this from scanning all pairs, and each stack of
+// copies is one cluster.
+TEST(Hdbscan, ManyDuplicatePoints) {
+  std::vector<Vec3f> pts;
+  for (int i = 0; i < 60000; ++i) pts.emplace_back(0.01f * float(i % 3), 0.0f, 1.0f);
+  const std::vector<int> labels = Hdbscan(pts, Params(10));
+  for (int i = 0; i < 60000; ++i) ASSERT_EQ(labels[i], i % 3);
 }
 
 // Same input, same labels; a shuffled input gives the same partition, and
