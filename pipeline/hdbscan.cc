@@ -56,6 +56,14 @@ class KdTree {
   const Vec3f& point(uint32_t k) const { return pos_[k]; }
   size_t size() const { return pos_.size(); }
 
+  // Nearest-first descent from the root for query point q: a node is skipped
+  // when prune(id, squared box distance) says so, a leaf's points go to
+  // leaf(node).
+  template <class Prune, class Leaf>
+  void Descend(const Vec3f& q, Prune&& prune, Leaf&& leaf) const {
+    if (!nodes_.empty()) Descend(0, BoxDistance2(nodes_[0], q), q, prune, leaf);
+  }
+
   // Squared distance from q to the node's box, summed as SquaredDistance:
   // each gap rounds to at most the coordinate difference of any point in the
   // box, so the bound is exact, not just up to rounding.
@@ -94,6 +102,24 @@ class KdTree {
     return id;
   }
 
+  template <class Prune, class Leaf>
+  void Descend(int32_t id, float box2, const Vec3f& q, Prune& prune, Leaf& leaf) const {
+    if (prune(id, box2)) return;
+    const Node& n = nodes_[id];
+    if (n.left < 0) {
+      leaf(n);
+      return;
+    }
+    const float dl = BoxDistance2(nodes_[n.left], q), dr = BoxDistance2(nodes_[n.right], q);
+    if (dl <= dr) {
+      Descend(n.left, dl, q, prune, leaf);
+      Descend(n.right, dr, q, prune, leaf);
+    } else {
+      Descend(n.right, dr, q, prune, leaf);
+      Descend(n.left, dl, q, prune, leaf);
+    }
+  }
+
   std::vector<uint32_t> perm_;  // tree position -> original index
   std::vector<Vec3f> pos_;      // points in tree order
   std::vector<Node> nodes_;
@@ -103,41 +129,28 @@ class KdTree {
 // (0) included, by a best-first descent keeping a max-heap of k squared
 // distances.
 std::vector<float> TreeCoreDistances(const KdTree& tree, int k) {
-  const std::vector<KdTree::Node>& nodes = tree.nodes();
   std::vector<float> core(tree.size(), 0.0f);
   std::vector<float> heap;
   for (uint32_t q = 0; q < tree.size(); ++q) {
     const Vec3f& p = tree.point(q);
     heap.clear();
-    const auto search = [&](auto&& self, int32_t id) -> void {
-      const KdTree::Node& n = nodes[id];
-      // A point enters the heap only when strictly nearer than its top.
-      if (heap.size() == size_t(k) && KdTree::BoxDistance2(n, p) >= heap.front()) return;
-      if (n.left < 0) {
-        for (uint32_t j = n.begin; j < n.end; ++j) {
-          const float d2 = SquaredDistance(tree.point(j), p);
-          if (heap.size() < size_t(k)) {
-            heap.push_back(d2);
-            std::push_heap(heap.begin(), heap.end());
-          } else if (d2 < heap.front()) {
-            std::pop_heap(heap.begin(), heap.end());
-            heap.back() = d2;
-            std::push_heap(heap.begin(), heap.end());
+    tree.Descend(
+        p,
+        // A point enters the heap only when strictly nearer than its top.
+        [&](int32_t, float box2) { return heap.size() == size_t(k) && box2 >= heap.front(); },
+        [&](const KdTree::Node& n) {
+          for (uint32_t j = n.begin; j < n.end; ++j) {
+            const float d2 = SquaredDistance(tree.point(j), p);
+            if (heap.size() < size_t(k)) {
+              heap.push_back(d2);
+              std::push_heap(heap.begin(), heap.end());
+            } else if (d2 < heap.front()) {
+              std::pop_heap(heap.begin(), heap.end());
+              heap.back() = d2;
+              std::push_heap(heap.begin(), heap.end());
+            }
           }
-        }
-        return;
-      }
-      const float dl = KdTree::BoxDistance2(nodes[n.left], p);
-      const float dr = KdTree::BoxDistance2(nodes[n.right], p);
-      if (dl <= dr) {
-        self(self, n.left);
-        self(self, n.right);
-      } else {
-        self(self, n.right);
-        self(self, n.left);
-      }
-    };
-    search(search, 0);
+        });
     core[q] = std::sqrt(heap.front());
   }
   return core;
@@ -203,45 +216,31 @@ std::vector<WeightedEdge> TreeBoruvka(const KdTree& tree, const std::vector<floa
       if (core_q > bc.weight) continue;
       const Vec3f& p = tree.point(q);
       const uint32_t iq = tree.index(q);
-      const auto search = [&](auto&& self, int32_t id) -> void {
-        const KdTree::Node& nd = nodes[id];
-        if (node_comp[id] == int64_t(c)) return;
-        // Lower bound of every edge from q into the node: its weight, and
-        // (for equal weights, which are common: max(core_q, core_j) often
-        // wins) its index pair. Without the pair, duplicate points would
-        // make every query scan all of them.
-        const float bound =
-            std::max({core_q, node_core[id], std::sqrt(KdTree::BoxDistance2(nd, p))});
-        if (bound > bc.weight) return;
-        if (bound == bc.weight) {
-          const uint32_t m = node_index[id];
-          if (!(WeightedEdge{bound, std::min(iq, m), std::max(iq, m)} < bc)) return;
-        }
-        if (nd.left < 0) {
-          for (uint32_t j = nd.begin; j < nd.end; ++j) {
-            if (comp[j] == c) continue;
-            const float d = std::sqrt(SquaredDistance(tree.point(j), p));
-            WeightedEdge e;
-            e.weight = std::max({d, core_q, core[j]});
-            if (e.weight > bc.weight) continue;
-            const uint32_t ij = tree.index(j);
-            e.a = std::min(iq, ij);
-            e.b = std::max(iq, ij);
-            if (e < bc) bc = e;
-          }
-          return;
-        }
-        const float dl = KdTree::BoxDistance2(nodes[nd.left], p);
-        const float dr = KdTree::BoxDistance2(nodes[nd.right], p);
-        if (dl <= dr) {
-          self(self, nd.left);
-          self(self, nd.right);
-        } else {
-          self(self, nd.right);
-          self(self, nd.left);
-        }
-      };
-      search(search, 0);
+      tree.Descend(
+          p,
+          [&](int32_t id, float box2) {
+            if (node_comp[id] == int64_t(c)) return true;
+            // Lower bound of every edge from q into the node: its weight,
+            // and (for equal weights, which are common: max(core_q, core_j)
+            // often wins) its index pair. Without the pair, duplicate points
+            // would make every query scan all of them.
+            const float bound = std::max({core_q, node_core[id], std::sqrt(box2)});
+            if (bound != bc.weight) return bound > bc.weight;
+            const uint32_t m = node_index[id];
+            return !(WeightedEdge{bound, std::min(iq, m), std::max(iq, m)} < bc);
+          },
+          [&](const KdTree::Node& nd) {
+            for (uint32_t j = nd.begin; j < nd.end; ++j) {
+              if (comp[j] == c) continue;
+              WeightedEdge e;
+              e.weight = std::max({std::sqrt(SquaredDistance(tree.point(j), p)), core_q, core[j]});
+              if (e.weight > bc.weight) continue;
+              const uint32_t ij = tree.index(j);
+              e.a = std::min(iq, ij);
+              e.b = std::max(iq, ij);
+              if (e < bc) bc = e;
+            }
+          });
     }
 
     // Add every component's lightest edge (two components may pick the same
