@@ -1,7 +1,9 @@
 # The pipeline links only core and the agronomy rules: it never sees truth.
 # PCL for registration only, inside registration.cc (its ICP loop and solvers).
 # Everywhere else every neighbour query has a fixed radius on a voxelised
-# cloud, which a hashed grid (neighbors.h) answers faster than a kd-tree, and
+# cloud, which a hashed grid (neighbors.h) answers faster than a kd-tree
+# (HDBSCAN's k-th neighbour and nearest-other-component queries have none:
+# hdbscan.cc keeps a small k-d tree of its own), and
 # the thin-branch geometry (tube_fit.h, circle_fit.h) is our own for the
 # reasons given there.
 add_library(prunebench_pipeline

@@ -6,6 +6,8 @@
 // the clouds are voxelised, so nearly uniform. A grid whose cell equals the
 // radius answers such a query by scanning 27 cells with no tree descent, builds
 // in one sort, and keeps PCL's slow-to-compile headers out of the pipeline.
+// (HDBSCAN's queries have no fixed radius; hdbscan.cc says why it has a
+// k-d tree.)
 #pragma once
 
 #include <cmath>
