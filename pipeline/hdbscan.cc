@@ -387,6 +387,7 @@ std::vector<int> Hdbscan(const std::vector<Vec3f>& points, const HdbscanParams& 
   const uint32_t n = uint32_t(points.size());
   std::vector<int> label(n, -1);
   if (n < 2) return label;
+  for (const Vec3f& p : points) PB_CHECK(p.allFinite(), "HDBSCAN needs finite points");
 
   const KdTree tree(points);
   const std::vector<float> core = TreeCoreDistances(tree, std::min<int>(params.min_points, int(n)));

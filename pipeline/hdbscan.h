@@ -20,7 +20,8 @@ struct HdbscanParams {
   // Core distance of a point: distance to its min_points-th nearest point,
   // the point itself counted as the first (Campello et al., sklearn's
   // min_samples; McInnes' hdbscan package does not count the point, so its
-  // min_samples = k is our min_points = k + 1).
+  // min_samples = k is our min_points = k + 1). VINUM names min points as
+  // its one parameter but gives no value; 10 is ours.
   int min_points = 10;
   // Fewest points of a cluster in the condensed tree; 0: min_points (VINUM
   // sets min points only).
