@@ -90,6 +90,15 @@ TEST(Hdbscan, MinClusterSizeAndSingleCluster) {
   EXPECT_EQ(Hdbscan(pts, single), (std::vector<int>{0, 0, 0, 0, -1, -1}));
 }
 
+// No cluster can reach min_points in a cloud smaller than that (the core
+// distance's k is clamped to the cloud), and empty or one-point clouds work.
+TEST(Hdbscan, CloudsSmallerThanMinPointsAreNoise) {
+  EXPECT_EQ(Hdbscan(OnXAxis({0, 1, 2, 3, 4}), Params(10)), std::vector<int>(5, -1));
+  EXPECT_EQ(CoreDistances(OnXAxis({0, 1, 3}), 10), (std::vector<float>{3, 2, 3}));
+  EXPECT_TRUE(Hdbscan({}, Params(10)).empty());
+  EXPECT_EQ(Hdbscan(OnXAxis({0}), Params(10)), std::vector<int>{-1});
+}
+
 std::vector<Vec3f> Blob(const Vec3f& centre, double sigma, int n, Rng& rng) {
   std::vector<Vec3f> out;
   for (int k = 0; k < n; ++k)
