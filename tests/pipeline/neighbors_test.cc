@@ -52,7 +52,9 @@ TEST(PointGrid, NearestMatchesBruteForce) {
     float d2 = -1;
     const int got = grid.Nearest(query, radius, &d2);
     ASSERT_EQ(got, expected) << "query " << q;
-    if (got >= 0) EXPECT_EQ(d2, expected_d2);
+    if (got >= 0) {
+      EXPECT_EQ(d2, expected_d2);
+    }
   }
 }
 
