@@ -102,14 +102,19 @@ pcl::PointCloud<pcl::PointNormal>::Ptr ToPclWithNormals(const IcpCloud& cloud, c
   return out;
 }
 
+std::vector<Vec3f> ToFloat(const std::vector<Vec3>& points) {
+  std::vector<Vec3f> out(points.size());
+  for (size_t i = 0; i < points.size(); ++i) out[i] = points[i].cast<float>();
+  return out;
+}
+
 // Unit normal of each point from the covariance of its neighbours within
 // `radius` (the eigenvector of the smallest eigenvalue), turned towards the
 // camera at the origin; NaN where fewer than three points are in reach, as
 // PCL's NormalEstimation gives. On our hashed grid rather than PCL's kd-tree:
 // a fixed-radius query there costs a few hash look-ups.
 std::vector<Vec3> EstimateNormals(const std::vector<Vec3>& points, double radius) {
-  std::vector<Vec3f> p_f(points.size());
-  for (size_t i = 0; i < points.size(); ++i) p_f[i] = points[i].cast<float>();
+  const std::vector<Vec3f> p_f = ToFloat(points);
   const PointGrid grid(p_f, radius);
   std::vector<Vec3> normals(points.size(), Vec3::Constant(std::nan("")));
   for (uint32_t i = 0; i < points.size(); ++i) {
@@ -206,12 +211,6 @@ struct Target {
   // The nearest target point within `radius` of q (-1 if none).
   int Nearest(const Vec3f& q, double radius, float* d2) const { return grid.Nearest(q, radius, d2); }
 
- private:
-  static std::vector<Vec3f> ToFloat(const std::vector<Vec3>& points) {
-    std::vector<Vec3f> out(points.size());
-    for (size_t i = 0; i < points.size(); ++i) out[i] = points[i].cast<float>();
-    return out;
-  }
 };
 
 // PCL's ICP loop (its transformation estimation and convergence test) with
