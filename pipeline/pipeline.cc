@@ -4,6 +4,7 @@
 
 #include <array>
 
+#include "core/error.h"
 #include "pipeline/crop_paths.h"
 
 namespace pb::pipeline {
@@ -38,6 +39,29 @@ bool FilterDepthFor(const SensorStream& stream, const PipelineParams& params) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& PipelinePresetNames() {
+  static const std::vector<std::string> names = {"prunebench", "vinum", "pepper_lowest"};
+  return names;
+}
+
+PipelineParams PipelineParams::FromPreset(const std::string& name) {
+  PipelineParams p;
+  p.preset = name;
+  if (name == "prunebench") return p;
+  if (name == "vinum") {
+    p.crop = "grapevine";
+    p.training = "spur_cordon";  // VINUM prunes spur-pruned cordons only
+    return p;
+  }
+  if (name == "pepper_lowest") {
+    p.crop = "pepper";
+    return p;
+  }
+  std::string list;
+  for (const auto& n : PipelinePresetNames()) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("pipeline preset '" + name + "' is unknown; valid presets: " + list);
+}
 
 std::string ChooseCrop(const SemanticCloud& cloud, const std::string& crop) {
   if (crop != "auto") return crop;

@@ -29,7 +29,17 @@ namespace pb::pipeline {
 // "auto" and the names of the crop paths (crop_paths.h).
 std::vector<std::string> CropChoices();
 
+// The stacks `pipeline.preset` selects, our own first (the default):
+//  prunebench     our stack (Euclidean clusters, tube-fitted skeletons,
+//                 circle-fit basal thickness, 3D petiole attachment)
+//  vinum          the grapevine paper's (grapevine-winter-pruning-2d-3d)
+//  pepper_lowest  the pepper paper's (pepper-pruning-points-3d)
+const std::vector<std::string>& PipelinePresetNames();
+
 struct PipelineParams {
+  // The stack: a preset fills every field below with its stages and
+  // parameters; the other keys of the block then override single fields.
+  std::string preset = "prunebench";
   // The crop path that runs after fusion (crop_paths.h), or auto: the path
   // whose classes hold most of the fused points.
   std::string crop = "auto";
@@ -47,8 +57,16 @@ struct PipelineParams {
   GraphParams graph;
   PepperPathParams pepper;
 
+  // The parameters of a preset; InputError naming it and the valid ones.
+  static PipelineParams FromPreset(const std::string& name);
+  // Config loading calls this before reading the block's other keys.
+  void ApplyPreset(const std::string& name) { *this = FromPreset(name); }
+
   template <class A>
   void Visit(A& a) {
+    Choices presets{};
+    presets.values = PipelinePresetNames();
+    a("preset", preset, "the stack under test; fills every other pipeline field", presets);
     a("crop", crop, "crop path: auto (the path whose classes hold most fused points), grapevine or pepper",
       Choices(CropChoices()));
     a("training", training,
