@@ -31,8 +31,26 @@ void RunGrapevine(const PipelineParams& params, const agronomy::PruningRules& ru
   r->rules = std::string(agronomy::RuleSetName(set));
 }
 
-// Stems, petioles and fruits of a pepper; deleafing rules.
+// The pepper paper's stack: one cut, at the centre of the lowest group of
+// fused pruning-region points; the groups are the petiole instances.
+void RunLowestRegion(const LowestRegionParams& params, PipelineResult* r) {
+  ScopedStageTimer t(r->timings_s, "lowest_region");
+  LowestRegion found = FindLowestRegion(r->region_cloud, params);
+  if (found.lowest >= 0) r->cuts.push_back(LowestRegionCut(found.groups[found.lowest]));
+  for (RegionGroup& g : found.groups) {
+    Instance inst;
+    inst.id = int(r->instances.size());
+    inst.cls = SemanticClass::kPetiole;
+    inst.points = std::move(g.points);
+    r->instances.push_back(std::move(inst));
+  }
+  r->rules = "lowest_region";
+}
+
+// Stems, petioles and fruits of a pepper; deleafing rules (our stack), or
+// the paper's lowest pruning region.
 void RunPepper(const PipelineParams& params, const agronomy::PruningRules& rules, PipelineResult* r) {
+  if (params.pepper.method == "lowest_region") return RunLowestRegion(params.lowest_region, r);
   {
     ScopedStageTimer t(r->timings_s, "pepper");
     PepperGraph pepper = BuildPepperGraph(r->cloud, params.cluster, params.pepper);

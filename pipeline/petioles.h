@@ -13,6 +13,7 @@
 // along the petiole is the distance from the stem axis the rules measure.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/config.h"
@@ -23,6 +24,10 @@
 namespace pb::pipeline {
 
 struct PepperPathParams {
+  // The stack on the pepper path: prunebench (ours: this file's graph and
+  // the deleafing rules) or lowest_region (the pepper paper's: the centre
+  // of the lowest fused 2D pruning region, lowest_region.h).
+  std::string method = "prunebench";
   double attach_distance = 0.003;  // m; a petiole point this close to a stem point touches the stem
   // Touching points closer than this are one root (the paper's radius
   // search, which used 1.5 voxels; wider here so that a root seen in
@@ -45,6 +50,10 @@ struct PepperPathParams {
 
   template <class A>
   void Visit(A& a) {
+    a("method", method,
+      "pepper stack: prunebench (petiole graph and deleafing rules) or lowest_region (the pepper paper's "
+      "lowest 2D pruning region, see pipeline.lowest_region)",
+      Choices{"prunebench", "lowest_region"});
     a("attach_distance", attach_distance, "petiole-to-stem point distance that counts as touching (m)",
       Range{0.0002, 0.05});
     a("root_tolerance", root_tolerance, "touching points this close are one petiole root (m)",

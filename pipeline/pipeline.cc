@@ -56,6 +56,12 @@ PipelineParams PipelineParams::FromPreset(const std::string& name) {
   }
   if (name == "pepper_lowest") {
     p.crop = "pepper";
+    p.pepper.method = "lowest_region";
+    // ORB-SLAM3's poses refined frame to frame by ICP on the semantic clouds.
+    p.registration.method = "frame_to_frame";
+    // The paper filters no depth (its only depth limit is max_depth 1.5 m,
+    // our default); its clouds are shown at 1 mm, the fusion default.
+    p.backproject.depth_filter = "off";
     return p;
   }
   std::string list;
@@ -100,10 +106,6 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
     if (params.registration.method != "none") filtered[k] = ChangesOf(frame.depth, depth);
     return depth;
   };
-  auto cloud_of = [&](size_t k) {
-    ScopedStageTimer t(result.timings_s, "backproject");
-    return BackprojectDepth(stream.frames[k], depth_of(k), stream.camera, params.backproject);
-  };
 
   // Registration aligns the plant's points (VINUM masks depth by the
   // segmentation) or, with points: all, every valid depth pixel.
@@ -117,16 +119,39 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
     registration = RegisterFrames(stream, registration_cloud_of, params.registration);
   }
 
-  VoxelFusion fusion(params.fusion);
+  // The pepper paper's stack also fuses each frame's 2D pruning regions, on
+  // their own grid, from the depth the frame's cloud was made of.
+  const bool regions = params.pepper.method == "lowest_region";
+  FusionParams region_grid;
+  region_grid.voxel_size = params.lowest_region.voxel_size;
+  VoxelFusion fusion(params.fusion), region_fusion(region_grid);
+  if (regions) result.pruning_points_2d.resize(stream.frames.size());
   for (size_t k = 0; k < stream.frames.size(); ++k) {
     if (registration.use[k] != FrameUse::kUsed) continue;
-    const CameraCloud cloud_C = cloud_of(k);
+    const SensorFrame& frame = stream.frames[k];
+    DepthImage depth;
+    CameraCloud cloud_C;
+    {
+      ScopedStageTimer t(result.timings_s, "backproject");
+      depth = depth_of(k);
+      cloud_C = BackprojectDepth(frame, depth, stream.camera, params.backproject);
+    }
+    if (regions) {
+      ScopedStageTimer t(result.timings_s, "regions_2d");
+      PruningRegions2d found = FindPruningRegions2d(frame.segmentation, params.lowest_region.regions_2d);
+      for (size_t i = 0; i < depth.data.size(); ++i)
+        if (!found.mask.data[i]) depth.data[i] = 0.0f;
+      region_fusion.Add(ToWorld(BackprojectDepth(frame, depth, stream.camera, params.backproject),
+                                registration.X_WC[k]));
+      result.pruning_points_2d[k] = std::move(found.points);
+    }
     ScopedStageTimer t(result.timings_s, "fusion");
     fusion.Add(ToWorld(cloud_C, registration.X_WC[k]));
   }
   {
     ScopedStageTimer t(result.timings_s, "fusion");
     result.cloud = fusion.Cloud();
+    if (regions) result.region_cloud = region_fusion.Cloud();
   }
   result.poses = std::move(registration.X_WC);
   result.frame_use = std::move(registration.use);

@@ -5,8 +5,11 @@
 //   backproject   each frame's labelled depth into its camera frame
 //   registration  reported poses -> the poses frames are placed with
 //   fusion        max-probability voxel fusion of the placed clouds
+//   regions_2d    pepper.method lowest_region: each fused frame's 2D
+//                 pruning regions, back-projected and fused on their own
 //   then the crop path chosen from the table in crop_paths.h (grapevine:
-//   cluster, graph, rules; pepper: pepper, rules).
+//   cluster, graph, rules; pepper: pepper, rules, or with pepper.method
+//   lowest_region: lowest_region).
 #pragma once
 
 #include <map>
@@ -18,6 +21,7 @@
 #include "core/stage_timer.h"
 #include "pipeline/backproject.h"
 #include "pipeline/clustering.h"
+#include "pipeline/lowest_region.h"
 #include "pipeline/organ_graph.h"
 #include "pipeline/petioles.h"
 #include "pipeline/registration.h"
@@ -56,6 +60,7 @@ struct PipelineParams {
   ClusterParams cluster;
   GraphParams graph;
   PepperPathParams pepper;
+  LowestRegionParams lowest_region;
 
   // The parameters of a preset; InputError naming it and the valid ones.
   static PipelineParams FromPreset(const std::string& name);
@@ -82,12 +87,13 @@ struct PipelineParams {
     a("cluster", cluster, "organ instance clustering");
     a("graph", graph, "grapevine organ graph and thickness");
     a("pepper", pepper, "sweet-pepper stems, petioles and fruits");
+    a("lowest_region", lowest_region, "the pepper paper's lowest pruning region (pepper.method lowest_region)");
   }
 };
 
 struct PipelineResult {
   std::string crop;   // the path that ran: "grapevine" or "pepper"
-  std::string rules;  // the rule set it applied: "spur", "cane" or "deleafing"
+  std::string rules;  // the rule set it applied: "spur", "cane", "deleafing" or "lowest_region"
   std::vector<agronomy::Cut> cuts;
   SemanticCloud cloud;  // fused
   std::vector<Instance> instances;
@@ -95,6 +101,10 @@ struct PipelineResult {
   std::vector<Pose> poses;         // the poses the pipeline used, per frame
   std::vector<FrameUse> frame_use;  // per frame: fused, or why not
   StageTimes timings_s;             // per stage, wall time
+  // pepper.method lowest_region: the fused pruning-region points and, per
+  // frame (empty for frames not fused), its 2D pruning points.
+  SemanticCloud region_cloud;
+  std::vector<std::vector<PruningPoint2d>> pruning_points_2d;
 };
 
 // The crop of a fused cloud for `crop` = "auto": the path of the table
