@@ -92,7 +92,7 @@ std::string YamlReader::Origin(const YAML::Node& node, const std::string& path) 
   for (const auto& [key, typed] : doc_.overrides) {
     if (key == path || (path.size() > key.size() && path.compare(0, key.size() + 1, key + ".") == 0) ||
         (key.size() > path.size() && key.compare(0, path.size() + 1, path + ".") == 0 && !path.empty()))
-      return "command line '" + typed + "': ";
+      return doc_.override_origin + " '" + typed + "': ";
   }
   const YAML::Mark mark = node.Mark();
   const std::string file = doc_.file.empty() ? "<defaults>" : doc_.file;
@@ -106,7 +106,7 @@ std::string YamlReader::ValidationOrigin(const YAML::Node& node, const std::stri
     const std::string prefix = path.empty() ? "" : path + ".";
     if (key.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string field = key.substr(prefix.size());
-    if (message.find(field) != std::string::npos) return "command line '" + typed + "': ";
+    if (message.find(field) != std::string::npos) return doc_.override_origin + " '" + typed + "': ";
   }
   const YAML::Mark mark = node.Mark();
   const std::string file = doc_.file.empty() ? "<defaults>" : doc_.file;
@@ -270,14 +270,14 @@ void YamlWriter::AddNote(std::string& note, const Choices& c) {
 void ApplyOverride(ConfigDocument& doc, const std::string& assignment, const KeyLister& keys) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("command line '" + assignment + "': expected key=value");
+    throw InputError(doc.override_origin + " '" + assignment + "': expected key=value");
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
   const auto& valid = keys.keys();
   if (std::find(valid.begin(), valid.end(), key) == valid.end()) {
     const auto& groups = keys.groups();
     if (std::find(groups.begin(), groups.end(), key) != groups.end())
-      throw InputError("command line '" + assignment + "': '" + key +
+      throw InputError(doc.override_origin + " '" + assignment + "': '" + key +
                        "' is a group of keys; set one of its keys, e.g. '" + key + "." +
                        [&] {
                          for (const auto& k : valid)
@@ -285,7 +285,7 @@ void ApplyOverride(ConfigDocument& doc, const std::string& assignment, const Key
                          return std::string("...");
                        }() + "=...'");
     const std::string near = ClosestKey(key, valid);
-    throw InputError("command line '" + assignment + "': unknown key '" + key + "'" +
+    throw InputError(doc.override_origin + " '" + assignment + "': unknown key '" + key + "'" +
                      (near.empty() ? "" : " (did you mean '" + near + "'?)"));
   }
   YAML::Node parsed;

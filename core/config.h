@@ -64,6 +64,9 @@ struct ConfigDocument {
   std::string file;  // the YAML file, empty when only defaults are used
   // Dotted key -> the override as typed ("camera.width=640").
   std::map<std::string, std::string> overrides;
+  // Where overrides come from, for messages ("command line 'k=v': ..."); an
+  // experiment's variants name their file and list entry instead.
+  std::string override_origin = "command line";
 };
 
 // Loads a YAML file (InputError with file:line:column on a syntax error, or

@@ -1,16 +1,78 @@
 #include "eval/experiment.h"
 
+#include <algorithm>
 #include <optional>
+#include <sstream>
 
 #include "eval/arm_reach.h"
 #include "eval/figures.h"
 
 namespace pb::eval {
+namespace {
 
-EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::filesystem::path& figure_dir,
-                         const DatasetObserver& observe) {
+// The config one variant runs with: the experiment's, with the variant's
+// episode and pipeline blocks.
+ExperimentConfig VariantRun(const ExperimentConfig& config, int variant) {
+  if (variant < 0) return config;
+  PB_CHECK(variant < int(config.variant_configs.size()), "variant index beyond the resolved variants");
+  ExperimentConfig run = config;
+  run.episode = config.variant_configs[variant].episode;
+  run.pipeline = config.variant_configs[variant].pipeline;
+  return run;
+}
+
+}  // namespace
+
+ExperimentConfig LoadExperiment(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  ConfigDocument doc;
+  ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides, &doc);
+  config.file = file.string();
+  ResolveVariants(doc, &config);
+  return config;
+}
+
+void ResolveVariants(const ConfigDocument& doc, ExperimentConfig* config) {
+  config->variant_configs.clear();
+  ExperimentConfig defaults;
+  config_detail::KeyLister keys;
+  defaults.Visit(keys);
+  const std::string file = doc.file.empty() ? std::string("<defaults>") : doc.file;
+  for (size_t k = 0; k < config->variants.size(); ++k) {
+    const std::string& text = config->variants[k];
+    // Nodes are handles (assigning one writes through to the shared tree):
+    // each variant edits a deep copy of the document.
+    ConfigDocument variant_doc = doc;
+    variant_doc.root.reset(YAML::Clone(doc.root));
+    variant_doc.override_origin = file + ": variants[" + std::to_string(k) + "]";
+    std::istringstream words(text);
+    int n = 0;
+    for (std::string assignment; words >> assignment; ++n) {
+      const std::string key = assignment.substr(0, assignment.find('='));
+      const std::string top = key.substr(0, key.find('.'));
+      for (const char* shared : {"name", "seed", "episodes", "eval", "reference", "variants"})
+        if (top == shared)
+          throw InputError(variant_doc.override_origin + " '" + assignment + "': '" + key +
+                           "' cannot differ between variants (they share the experiment's plants and scoring); "
+                           "set episode or pipeline keys");
+      config_detail::ApplyOverride(variant_doc, assignment, keys);
+    }
+    if (n == 0) throw InputError(variant_doc.override_origin + ": an empty variant; expected 'key=value ...'");
+    const ExperimentConfig resolved = ReadConfig<ExperimentConfig>(variant_doc);
+    config->variant_configs.push_back({text, resolved.episode, resolved.pipeline});
+  }
+}
+
+std::string EpisodeStem(int index, int variant) {
+  return "episode_" + std::to_string(index) + (variant < 0 ? "" : "_v" + std::to_string(variant));
+}
+
+EpisodeResult RunEpisode(const ExperimentConfig& experiment, int index, const std::filesystem::path& figure_dir,
+                         const DatasetObserver& observe, int variant) {
+  const ExperimentConfig config = VariantRun(experiment, variant);
+  const std::string stem = EpisodeStem(index, variant);
   EpisodeResult ep;
   ep.index = index;
+  ep.variant = variant;
   Episode episode;
   {
     ScopedStageTimer t(ep.timing_s, "grow");
@@ -47,17 +109,24 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::f
     ep.cuts = ReachJson(plant, result.cuts, *reach);
   }
 
+  auto lowest_of = [](const std::vector<agronomy::Cut>& cuts) -> std::optional<Vec3> {
+    for (const agronomy::Cut& c : cuts)
+      if (c.lowest) return c.position;
+    return std::nullopt;
+  };
+  ep.pred_lowest = lowest_of(result.cuts);
+  ep.true_lowest = lowest_of(plant.cuts);
   {
     ScopedStageTimer t(ep.timing_s, "eval");
     ep.tally = ScoreEpisode({plant, dataset.X_WC_true, result, reach ? &*reach : nullptr}, config.eval);
     ep.metrics = ComputeMetrics(ep.tally, config.eval);
     if (!figure_dir.empty())
-      WriteEpisodeFigure(figure_dir / ("episode_" + std::to_string(index) + ".png"), plant, result.cloud,
+      WriteEpisodeFigure(figure_dir / (stem + ".png"), plant, result.cloud,
                          result.cuts, config.eval.headline_gate_mm * 1e-3);
     // The MuJoCo picture of the arm: a figure like the one above, timed
     // with it (about 0.7 s for a vine with neighbours), not as reach.
     if (reach && !figure_dir.empty())
-      WriteArmFigure(figure_dir / ("episode_" + std::to_string(index) + "_arm.png"), episode.scene, *arm, plant,
+      WriteArmFigure(figure_dir / (stem + "_arm.png"), episode.scene, *arm, plant,
                      result.cuts, *reach);
   }
   return ep;
@@ -67,13 +136,16 @@ ExperimentResult RunExperiment(const ExperimentConfig& config, const std::filesy
                                const ProgressFn& progress) {
   ExperimentResult out;
   Tally total;
-  for (int i = 0; i < config.episodes; ++i) {
-    out.episodes.push_back(RunEpisode(config, i, figure_dir));
-    const EpisodeResult& ep = out.episodes.back();
-    total.Add(ep.tally);
-    for (const auto& [k, v] : ep.timing_s) out.timing_s[k] += v;
-    if (progress) progress(i + 1, config.episodes, ep);
-  }
+  // Without variants one run per episode (variant -1), else one per variant.
+  const int runs = std::max<int>(1, int(config.variant_configs.size()));
+  for (int i = 0; i < config.episodes; ++i)
+    for (int v = 0; v < runs; ++v) {
+      out.episodes.push_back(RunEpisode(config, i, figure_dir, {}, config.variant_configs.empty() ? -1 : v));
+      const EpisodeResult& ep = out.episodes.back();
+      total.Add(ep.tally);
+      for (const auto& [k, t] : ep.timing_s) out.timing_s[k] += t;
+      if (progress) progress(i * runs + v + 1, config.episodes * runs, ep);
+    }
   out.metrics = ComputeMetrics(total, config.eval);
   return out;
 }

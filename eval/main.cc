@@ -59,9 +59,10 @@ ProgressFn PrintProgress(const std::string& label) {
   return [label](int done, int total, const EpisodeResult& e) {
     char line[320];
     std::snprintf(line, sizeof(line),
-                  "  [%s%d/%d] episode %d (plant seed %llu): %d regions, %d frames, %zu points, "
+                  "  [%s%d/%d] episode %d%s (plant seed %llu): %d regions, %d frames, %zu points, "
                   "%d/%d true cuts found, %d proposed  (%.1f s)\n",
                   label.empty() ? "" : (label + " ").c_str(), done, total, e.index,
+                  e.variant < 0 ? "" : (" variant " + std::to_string(e.variant)).c_str(),
                   static_cast<unsigned long long>(e.plant_seed), e.regions, e.frames,
                   e.fused_points, int(e.tally.Count("headline_matches")), int(e.tally.Count("truth_cuts")),
                   int(e.tally.Count("pred_cuts")),
@@ -85,9 +86,7 @@ int Run(const std::vector<std::string>& args, const std::string& out_arg) {
   std::vector<std::string> overrides;
   SplitArgs(args, &file, &overrides, "the experiment");
   if (file.empty()) file = kDefaultExperiment;
-  ConfigDocument doc;
-  ExperimentConfig config = LoadConfig<ExperimentConfig>(file, overrides, &doc);
-  config.file = file;
+  const ExperimentConfig config = LoadExperiment(file, overrides);
   const std::string resolved = ToYaml(config);
 
   fs::path dir = out_arg.empty() ? fs::path("results/runs") / (UtcStamp() + "-" + config.name) : fs::path(out_arg);

@@ -14,6 +14,7 @@ ExperimentConfig ReferenceConfig(const ExperimentConfig& config) {
   ExperimentConfig ref = config;
   ref.reference = "none";
   ref.episode.sensors = sim::IdealSensors(config.episode.sensors);
+  for (Variant& v : ref.variant_configs) v.episode.sensors = sim::IdealSensors(v.episode.sensors);
   return ref;
 }
 
@@ -26,7 +27,10 @@ ReferenceResult RunReference(const ExperimentConfig& config, const ExperimentRes
   self.reference = "none";
   // Equal resolved configs give equal results (determinism), so an already
   // ideal run is its own reference and is not run twice.
-  if (ToYaml(ref) == ToYaml(self)) {
+  bool same = ToYaml(ref) == ToYaml(self);
+  for (size_t k = 0; same && k < ref.variant_configs.size(); ++k)
+    same = ToYaml(ref.variant_configs[k].episode) == ToYaml(self.variant_configs[k].episode);
+  if (same) {
     out.result = run;
     out.same_as_run = true;
     return out;

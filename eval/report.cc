@@ -7,6 +7,7 @@
 
 #include "eval/arm_reach.h"
 #include "eval/metric_table.h"
+#include "eval/path_agreement.h"
 #include "git_revision.h"  // generated at build time: PB_GIT_REV
 
 namespace pb::eval {
@@ -130,16 +131,21 @@ Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
   return j;
 }
 
-std::string EpisodesCsv(const ExperimentResult& result) {
+std::string EpisodesCsv(const ExperimentConfig& config, const ExperimentResult& result) {
   std::vector<const MetricDef*> columns;
   for (const MetricDef& def : MetricTable())
     if (def.csv_digits >= 0) columns.push_back(&def);
+  // With scan variants each row is one variant of an episode: its index and
+  // its overrides follow the episode.
+  const bool variants = !config.variant_configs.empty();
   std::ostringstream os;
-  os << "episode,plant_seed,regions,frames,fused_points,instances";
+  os << "episode," << (variants ? "variant,overrides," : "") << "plant_seed,regions,frames,fused_points,instances";
   for (const MetricDef* def : columns) os << ',' << def->name;
   os << '\n';
   for (const auto& e : result.episodes) {
-    os << e.index << ',' << e.plant_seed << ',' << e.regions << ',' << e.frames << ',' << e.fused_points << ','
+    os << e.index << ',';
+    if (variants) os << e.variant << ",\"" << config.variant_configs[e.variant].overrides << "\",";
+    os << e.plant_seed << ',' << e.regions << ',' << e.frames << ',' << e.fused_points << ','
        << e.instances;
     for (const MetricDef* def : columns) os << ',' << Num(Get(e.metrics, def->name), def->csv_digits);
     os << '\n';
@@ -224,14 +230,20 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
        << " | " << Cell(Get(result.metrics, "cut_recall_" + suffix), 3) << " | "
        << Cell(Get(result.metrics, "cut_f1_" + suffix), 3) << " |\n";
   }
-  os << "\n## Episodes\n\n| episode | plant seed | regions | frames | fused points | crop/rules | truth cuts | "
-        "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  os << PathAgreementSection(config, result);
+  const bool variants = !config.variant_configs.empty();
+  os << "\n## Episodes\n\n| episode | " << (variants ? "variant | " : "")
+     << "plant seed | regions | frames | fused points | crop/rules | truth cuts | "
+        "proposed | P | R | median error (mm) | figure |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+     << (variants ? "---|" : "") << "\n";
   for (const auto& e : result.episodes) {
-    os << "| " << e.index << " | " << e.plant_seed << " | " << e.regions << " | " << e.frames << " | "
+    os << "| " << e.index << " | ";
+    if (variants) os << "`" << config.variant_configs[e.variant].overrides << "` | ";
+    os << e.plant_seed << " | " << e.regions << " | " << e.frames << " | "
        << e.fused_points << " | " << e.crop_rules << " | " << Get(e.metrics, "truth_cuts") << " | " << Get(e.metrics, "proposed_cuts") << " | "
        << Cell(Get(e.metrics, "cut_precision"), 3) << " | " << Cell(Get(e.metrics, "cut_recall"), 3)
        << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
-       << "](figures/episode_" << e.index << ".png) |\n";
+       << "](figures/" << EpisodeStem(e.index, e.variant) << ".png) |\n";
   }
   if (config.episode.arm.enabled()) os << ArmSection(config, result);
   os << "\n## Metric definitions\n\n";
@@ -251,7 +263,7 @@ void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& con
                    const ReferenceResult* reference) {
   WriteFileAtomic(dir / "config.resolved.yaml", resolved_yaml);
   WriteFileAtomic(dir / "summary.json", DumpJson(SummaryJson(config, result, reference)));
-  WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(result));
+  WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(config, result));
   WriteFileAtomic(dir / "timings.csv", TimingsCsv(result));
   WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result, reference));
   for (const auto& e : result.episodes) {

@@ -17,7 +17,8 @@ namespace pb::eval {
 // the table of this run next to the reference (eval/reference.h).
 Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
                  const ReferenceResult* reference = nullptr);
-std::string EpisodesCsv(const ExperimentResult& result);
+// With scan variants the rows gain the variant's index and overrides.
+std::string EpisodesCsv(const ExperimentConfig& config, const ExperimentResult& result);
 std::string TimingsCsv(const ExperimentResult& result);
 std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result,
                            const ReferenceResult* reference = nullptr);

@@ -1,4 +1,5 @@
 pb_add_test(eval_test SOURCES matching_test.cc metrics_test.cc trajectory_metrics_test.cc arm_reach_test.cc
+  path_agreement_test.cc
   LIBS prunebench::eval)
 pb_add_test(cli_test SOURCES cli_test.cc LIBS prunebench::core)
 add_dependencies(cli_test prunebench)
@@ -9,3 +10,6 @@ pb_add_test(reference_test SOURCES reference_test.cc LIBS prunebench::eval)
 add_dependencies(reference_test prunebench)
 pb_add_test(episode_test SOURCES episode_test.cc LIBS prunebench::eval)
 add_dependencies(episode_test prunebench)
+# Scan variants of an experiment (its `variants` key).
+pb_add_test(variants_test SOURCES variants_test.cc LIBS prunebench::eval)
+add_dependencies(variants_test prunebench)

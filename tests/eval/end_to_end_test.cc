@@ -28,12 +28,12 @@ TEST(EndToEnd, SameSeedSameBytesOtherSeedOtherPlants) {
   const ExperimentConfig config = SmallConfig(3);
   const ExperimentResult a = RunExperiment(config, "", nullptr);
   const ExperimentResult b = RunExperiment(config, "", nullptr);
-  EXPECT_EQ(EpisodesCsv(a), EpisodesCsv(b));
+  EXPECT_EQ(EpisodesCsv(config, a), EpisodesCsv(config, b));
   EXPECT_EQ(SummaryJson(config, a)["metrics"].dump(), SummaryJson(config, b)["metrics"].dump());
   const ExperimentConfig other = SmallConfig(4);
   const ExperimentResult c = RunExperiment(other, "", nullptr);
   EXPECT_NE(a.episodes[0].plant_seed, c.episodes[0].plant_seed);
-  EXPECT_NE(EpisodesCsv(a), EpisodesCsv(c));
+  EXPECT_NE(EpisodesCsv(config, a), EpisodesCsv(other, c));
 }
 
 // The MuJoCo renderer as the source of the frames instead of Embree: the
