@@ -3,7 +3,7 @@
 // The scan is episode 0 of scenes/experiments/pepper_lab.yaml with the
 // handheld_slam pose preset (a 640x480 L515-like view, reported poses
 // drifting as SLAM's do), rendered once; each benchmark runs RunPipeline on
-// it with one registration method. Counters: seconds per frame and the
+// it with one registration method, or with a whole preset's stack. Counters: seconds per frame and the
 // camera position RMSE in the world frame the method leaves (pose_ate_mm).
 #include <benchmark/benchmark.h>
 
@@ -34,10 +34,9 @@ const Scan& PepperScan() {
   return scan;
 }
 
-void BM_PipelinePerFrame(benchmark::State& state, const std::string& method) {
+// Runs the pipeline with `params` on the scan; counters as above.
+void RunPerFrame(benchmark::State& state, const pipeline::PipelineParams& params) {
   const Scan& scan = PepperScan();
-  pipeline::PipelineParams params = scan.config.pipeline;
-  params.registration.method = method;
   pipeline::PipelineResult result;
   for (auto _ : state) {
     result = pipeline::RunPipeline(scan.data.sensors, params, scan.config.episode.rules);
@@ -51,10 +50,26 @@ void BM_PipelinePerFrame(benchmark::State& state, const std::string& method) {
                                                      benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
 }
+
+// The experiment's pipeline (our stack) with one registration method.
+void BM_PipelinePerFrame(benchmark::State& state, const std::string& method) {
+  pipeline::PipelineParams params = PepperScan().config.pipeline;
+  params.registration.method = method;
+  RunPerFrame(state, params);
+}
+
+// A whole stack as `pipeline.preset` selects it (its own registration).
+void BM_PresetPerFrame(benchmark::State& state, const std::string& preset) {
+  RunPerFrame(state, pipeline::PipelineParams::FromPreset(preset));
+}
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, none, std::string("none"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, frame_to_frame, std::string("frame_to_frame"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, pose_graph, std::string("pose_graph"))->Unit(benchmark::kMillisecond);
+// The pepper paper's stack: 2D pruning regions per frame, frame-to-frame
+// ICP, the lowest fused region (the paper: 0.725 s per frame).
+BENCHMARK_CAPTURE(BM_PresetPerFrame, pepper_lowest, std::string("pepper_lowest"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pb::eval

@@ -13,3 +13,5 @@ add_dependencies(episode_test prunebench)
 # Scan variants of an experiment (its `variants` key).
 pb_add_test(variants_test SOURCES variants_test.cc LIBS prunebench::eval)
 add_dependencies(variants_test prunebench)
+# The pepper paper's stack end to end on pepper_lab (about a minute).
+pb_add_test(pepper_lowest_test SOURCES pepper_lowest_test.cc LIBS prunebench::eval)
