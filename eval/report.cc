@@ -153,12 +153,15 @@ std::string EpisodesCsv(const ExperimentConfig& config, const ExperimentResult& 
   return os.str();
 }
 
-std::string TimingsCsv(const ExperimentResult& result) {
+std::string TimingsCsv(const ExperimentConfig& config, const ExperimentResult& result) {
+  const bool variants = !config.variant_configs.empty();
   std::ostringstream os;
-  os << "episode,grow_s,render_s,pipeline_s,eval_s\n";
+  os << "episode," << (variants ? "variant," : "") << "grow_s,render_s,pipeline_s,eval_s\n";
   for (const auto& e : result.episodes) {
     auto t = [&](const char* k) { return Num(e.timing_s.count(k) ? e.timing_s.at(k) : 0.0, 4); };
-    os << e.index << ',' << t("grow") << ',' << t("render") << ',' << t("pipeline") << ','
+    os << e.index << ',';
+    if (variants) os << e.variant << ',';
+    os << t("grow") << ',' << t("render") << ',' << t("pipeline") << ','
        << t("eval") << '\n';
   }
   return os.str();
@@ -264,7 +267,7 @@ void WriteRunFiles(const std::filesystem::path& dir, const ExperimentConfig& con
   WriteFileAtomic(dir / "config.resolved.yaml", resolved_yaml);
   WriteFileAtomic(dir / "summary.json", DumpJson(SummaryJson(config, result, reference)));
   WriteFileAtomic(dir / "episodes.csv", EpisodesCsv(config, result));
-  WriteFileAtomic(dir / "timings.csv", TimingsCsv(result));
+  WriteFileAtomic(dir / "timings.csv", TimingsCsv(config, result));
   WriteFileAtomic(dir / "report.md", ReportMarkdown(config, result, reference));
   for (const auto& e : result.episodes) {
     if (e.cuts.is_null()) continue;

@@ -17,9 +17,10 @@ namespace pb::eval {
 // the table of this run next to the reference (eval/reference.h).
 Json SummaryJson(const ExperimentConfig& config, const ExperimentResult& result,
                  const ReferenceResult* reference = nullptr);
-// With scan variants the rows gain the variant's index and overrides.
+// With scan variants the rows gain the variant's index (and in episodes.csv
+// its overrides).
 std::string EpisodesCsv(const ExperimentConfig& config, const ExperimentResult& result);
-std::string TimingsCsv(const ExperimentResult& result);
+std::string TimingsCsv(const ExperimentConfig& config, const ExperimentResult& result);
 std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResult& result,
                            const ReferenceResult* reference = nullptr);
 // A short table of the headline metrics for the terminal.
