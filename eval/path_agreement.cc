@@ -67,7 +67,10 @@ std::vector<PathAgreementRow> PathAgreement(const ExperimentConfig& config, cons
         ++row.runs[path];
         if (!e->pred_lowest) continue;
         ++row.found[path];
-        if (e->true_lowest) error_sum[path] += (*e->pred_lowest - *e->true_lowest).norm() * 1e3;
+        if (!e->true_lowest) continue;
+        const double error_mm = (*e->pred_lowest - *e->true_lowest).norm() * 1e3;
+        error_sum[path] += error_mm;
+        row.identified[path] += error_mm <= config.eval.headline_gate_mm;
       }
       const auto mix = paths.find("mix");
       if (mix == paths.end() || !mix->second->pred_lowest) continue;
@@ -99,9 +102,12 @@ std::string PathAgreementSection(const ExperimentConfig& config, const Experimen
         "those found on the up, left and right paths of the same plant (the paper's definition: the sum of "
         "the three distances over four, the mix path's own zero included; `to others` divides by the paths "
         "compared instead), averaged over the plants; then per path the mean distance of its point to the "
-        "true lowest-petiole cut (found/run: plants where the path proposed a lowest cut). The paper measured "
-        "one real plant at about 400 mm and had no ground truth.\n\n"
-     << "| start | plants | average difference (mm) | paper (mm) | to others (mm) | up: truth error (mm), found/run | "
+        "true lowest-petiole cut, and within/found/run: plants where the path's point lies within "
+     << FormatNumber(config.eval.headline_gate_mm)
+     << " mm of it, where it proposed a lowest cut, and where it ran. The paper measured one real plant at about "
+        "400 mm and had no ground truth.\n\n"
+     << "| start | plants | average difference (mm) | paper (mm) | to others (mm) | "
+        "up: truth error (mm), within/found/run | "
         "left | right | mix |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const PathAgreementRow& r : rows) {
     double paper = std::nan("");
@@ -110,10 +116,12 @@ std::string PathAgreementSection(const ExperimentConfig& config, const Experimen
     os << "| " << r.start_position << " | " << r.plants << " | " << Mm(r.average_difference_mm) << " | "
        << Mm(paper) << " | " << Mm(r.mean_to_others_mm);
     for (const char* p : kPaths) {
-      const auto runs = r.runs.find(p);
-      const auto found = r.found.find(p);
-      os << " | " << Mm(r.truth_error_mm.at(p)) << ", " << (found == r.found.end() ? 0 : found->second) << "/"
-         << (runs == r.runs.end() ? 0 : runs->second);
+      auto count = [p](const std::map<std::string, int>& m) {
+        const auto it = m.find(p);
+        return it == m.end() ? 0 : it->second;
+      };
+      os << " | " << Mm(r.truth_error_mm.at(p)) << ", " << count(r.identified) << "/" << count(r.found) << "/"
+         << count(r.runs);
     }
     os << " |\n";
   }

@@ -40,9 +40,10 @@ struct PathAgreementRow {
   int plants = 0;  // plants whose mix path and at least one other path found a point
   double average_difference_mm = 0.0;  // mean over those plants
   double mean_to_others_mm = 0.0;      // the same as a mean over the other paths only
-  // Per path ("up", "left", "right", "mix"): plants run, points found, mean
+  // Per path ("up", "left", "right", "mix"): plants run, points found,
+  // points within the headline gate of the true lowest cut, and the mean
   // distance of the found point to the true lowest cut (mm).
-  std::map<std::string, int> runs, found;
+  std::map<std::string, int> runs, found, identified;
   std::map<std::string, double> truth_error_mm;
 };
 

@@ -51,6 +51,7 @@ TEST(PathAgreement, PerStartPositionTheMixPathAgainstTheOthersAndEachPathAgainst
   EXPECT_TRUE(std::isnan(r.truth_error_mm.at("left")));
   EXPECT_EQ(r.found.at("left"), 0);
   EXPECT_EQ(r.runs.at("left"), 1);
+  EXPECT_EQ(r.identified.at("right"), 1);  // 6 mm: within the 10 mm gate
   EXPECT_NE(PathAgreementSection(config, result).find("| 2 | 1 | 3.00 | 6.15 | 4.50 |"), std::string::npos)
       << PathAgreementSection(config, result);
 }
