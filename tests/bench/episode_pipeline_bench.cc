@@ -3,8 +3,10 @@
 // The scan is episode 0 of scenes/experiments/pepper_lab.yaml with the
 // handheld_slam pose preset (a 640x480 L515-like view, reported poses
 // drifting as SLAM's do), rendered once; each benchmark runs RunPipeline on
-// it with one registration method, or with a whole preset's stack. Counters: seconds per frame and the
-// camera position RMSE in the world frame the method leaves (pose_ate_mm).
+// it with one registration method, or with a whole preset's stack.
+// Counters: seconds per frame, the camera position RMSE in the world frame
+// the method leaves (pose_ate_mm), and per stage its wall ms per frame
+// (<stage>_ms).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -46,6 +48,10 @@ void RunPerFrame(benchmark::State& state, const pipeline::PipelineParams& params
   const auto errors = tally.samples.find("pose_error_mm");
   state.counters["pose_ate_mm"] = errors == tally.samples.end() ? -1.0 : Rms(errors->second);
   state.counters["frames"] = double(scan.data.sensors.frames.size());
+  // The last run's stages, wall ms per frame (pepper_lowest: regions_2d is
+  // the 2D pruning regions, lowest_region the 3D step).
+  for (const auto& [stage, s] : result.timings_s)
+    state.counters[stage + "_ms"] = s * 1e3 / double(scan.data.sensors.frames.size());
   state.counters["s_per_frame"] = benchmark::Counter(double(scan.data.sensors.frames.size()),
                                                      benchmark::Counter::kIsIterationInvariantRate |
                                                          benchmark::Counter::kInvert);
