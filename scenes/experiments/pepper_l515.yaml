@@ -9,7 +9,9 @@
 # reported poses as they are), which is why the lowest petiole is found in
 # 0 of 10 episodes: the SLAM drift smears the fused cloud by ~17 mm. With
 # `pipeline.registration.method=frame_to_frame` (the paper's ICP refinement)
-# it is found in 7 of 10, with `pose_graph` in 8 of 10 (issue 11).
+# it is found in 7 of 10, with `pose_graph` in 8 of 10 (issue 11). The
+# paper's own stack (`pipeline.preset=pepper_lowest`, frame_to_frame ICP)
+# finds it in 6 of 10 (8 of 10 with ideal sensors).
 #
 # `reference: ideal_sensors` runs the same episodes again with ideal
 # sensors (that is scenes/experiments/pepper_lab.yaml), and the summary

@@ -10,6 +10,9 @@
 # proposed lowest-petiole cut lies within 10 mm of the true one (issue 4:
 # at least 0.9). scenes/experiments/pepper_l515.yaml runs the same with the
 # L515's noise, the paper's segmentation quality and SLAM-like poses.
+# `pipeline.preset=pepper_lowest` runs the paper's own stack instead: 17 of
+# 20 (the lowest region is always on the lowest petiole, but in 3 plants it
+# reaches far out along it; tests/eval/pepper_lowest_test.cc says why).
 #
 # Truth and pipeline share the deleafing rules: the lowest petiole only, as
 # in the paper, cut a few mm off the stem surface.
