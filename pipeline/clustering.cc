@@ -14,13 +14,20 @@ struct Group {
 };
 
 // Clusters the cloud points `idx` (ascending cloud indices) and returns the
-// clusters, each with ascending members, ordered by their first member.
+// clusters, each with ascending members, ordered by their first member
+// (both methods number clusters by their first point).
 std::vector<Group> ClusterSubset(const SemanticCloud& cloud, const std::vector<uint32_t>& idx,
-                                 double tolerance) {
+                                 const ClusterParams& params) {
   std::vector<Vec3f> pts(idx.size());
   for (size_t k = 0; k < idx.size(); ++k) pts[k] = cloud[idx[k]].p;
   int n = 0;
-  const std::vector<int> label = EuclideanComponents(pts, tolerance, &n);
+  std::vector<int> label;
+  if (params.method == "hdbscan") {
+    label = Hdbscan(pts, params.hdbscan);
+    for (int l : label) n = std::max(n, l + 1);
+  } else {
+    label = EuclideanComponents(pts, params.tolerance, &n);
+  }
   std::vector<Group> groups(n);
   for (size_t k = 0; k < idx.size(); ++k)
     if (label[k] >= 0) groups[label[k]].members.push_back(idx[k]);
@@ -56,6 +63,9 @@ std::vector<int> EuclideanComponents(const std::vector<Vec3f>& points, double to
 
 std::vector<Instance> ClusterInstances(const SemanticCloud& cloud, const ClusterParams& params) {
   const uint8_t kCane = ToId(SemanticClass::kCane), kNode = ToId(SemanticClass::kNode);
+  // HDBSCAN's clusters are already at least its min cluster size; the
+  // euclidean min_points does not apply to them.
+  const bool hdbscan = params.method == "hdbscan";
   // Cloud indices per class (ascending); cane and node also as one wood set.
   std::vector<std::vector<uint32_t>> by_class(256);
   std::vector<uint32_t> wood;
@@ -83,8 +93,8 @@ std::vector<Instance> ClusterInstances(const SemanticCloud& cloud, const Cluster
   // Classes other than cane and node: clustered alone.
   for (int c = 0; c < 256; ++c) {
     if (c == kCane || c == kNode || by_class[c].empty()) continue;
-    for (Group& g : ClusterSubset(cloud, by_class[c], params.tolerance)) {
-      if (int(g.members.size()) < params.min_points) continue;
+    for (Group& g : ClusterSubset(cloud, by_class[c], params)) {
+      if (!hdbscan && int(g.members.size()) < params.min_points) continue;
       Pending p{uint8_t(c), g.members.front(), {}, -1};
       p.inst.cls = FromId(uint8_t(c));
       p.inst.points = to_points(g.members, uint8_t(c));
@@ -97,28 +107,43 @@ std::vector<Instance> ClusterInstances(const SemanticCloud& cloud, const Cluster
   std::vector<int> wood_group_of(cloud.size(), -1);
   std::vector<int> cane_pending_of_group;
   {
-    const std::vector<Group> groups = ClusterSubset(cloud, wood, params.tolerance);
+    const std::vector<Group> groups = ClusterSubset(cloud, wood, params);
     cane_pending_of_group.assign(groups.size(), -1);
+    const int min_points = hdbscan ? 1 : params.min_points;
     for (size_t g = 0; g < groups.size(); ++g) {
       for (uint32_t i : groups[g].members) wood_group_of[i] = int(g);
-      if (int(groups[g].members.size()) < params.min_points) continue;
+      if (int(groups[g].members.size()) < min_points) continue;
       Instance inst;
       inst.cls = SemanticClass::kCane;
       inst.points = to_points(groups[g].members, kCane);
-      if (int(inst.points.size()) < params.min_points) continue;
+      if (int(inst.points.size()) < min_points) continue;
       inst.node_points = to_points(groups[g].members, kNode);
       cane_pending_of_group[g] = int(pending.size());
       pending.push_back({kCane, groups[g].members.front(), std::move(inst), int(g)});
     }
     // Nodes alone, so the graph can order them along their cane. A node of a
     // dropped (too small) cane+node region is dropped with it.
-    for (Group& g : ClusterSubset(cloud, by_class[kNode], params.tolerance)) {
-      const int wg = wood_group_of[g.members.front()];
-      if (wg < 0 || int(groups[wg].members.size()) < params.min_points) continue;
+    const auto add_node = [&](const Group& g, int wg) {
       Pending p{kNode, g.members.front(), {}, wg};
       p.inst.cls = SemanticClass::kNode;
       p.inst.points = to_points(g.members, kNode);
       pending.push_back(std::move(p));
+    };
+    if (hdbscan) {
+      // VINUM: the nodes of each cane clustered on their own.
+      for (size_t g = 0; g < groups.size(); ++g) {
+        if (cane_pending_of_group[g] < 0) continue;
+        std::vector<uint32_t> nodes;
+        for (uint32_t i : groups[g].members)
+          if (cloud[i].cls == kNode) nodes.push_back(i);
+        for (const Group& n : ClusterSubset(cloud, nodes, params)) add_node(n, int(g));
+      }
+    } else {
+      for (Group& g : ClusterSubset(cloud, by_class[kNode], params)) {
+        const int wg = wood_group_of[g.members.front()];
+        if (wg < 0 || int(groups[wg].members.size()) < params.min_points) continue;
+        add_node(g, wg);
+      }
     }
   }
 

@@ -1,21 +1,31 @@
-// Organ instances from the fused cloud by Euclidean clustering per class.
+// Organ instances from the fused cloud, clustered per class: Euclidean
+// clustering (our stack) or HDBSCAN (VINUM's choice, sec. 2.3).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/config.h"
 #include "core/semantic_cloud.h"
+#include "pipeline/hdbscan.h"
 
 namespace pb::pipeline {
 
 struct ClusterParams {
-  double tolerance = 0.003;  // m; points closer than this join one cluster
-  int min_points = 30;       // smaller clusters are dropped as noise
+  // euclidean: connected components under `tolerance`; hdbscan: HDBSCAN
+  // with `hdbscan.min_points` as its one parameter, its noise dropped.
+  std::string method = "euclidean";
+  double tolerance = 0.003;  // m; euclidean: points closer than this join one cluster
+  int min_points = 30;       // euclidean: smaller clusters are dropped as noise
+  HdbscanParams hdbscan;
 
   template <class A>
   void Visit(A& a) {
-    a("tolerance", tolerance, "cluster distance tolerance (m)", Range{0.0002, 0.1});
-    a("min_points", min_points, "fewest points of an organ instance", Range{1, 1000000});
+    a("method", method, "clustering: euclidean (distance tolerance) or hdbscan (VINUM)",
+      Choices{"euclidean", "hdbscan"});
+    a("tolerance", tolerance, "euclidean: cluster distance tolerance (m)", Range{0.0002, 0.1});
+    a("min_points", min_points, "euclidean: fewest points of an organ instance", Range{1, 1000000});
+    a("hdbscan", hdbscan, "hdbscan: its parameters");
   }
 };
 
@@ -33,9 +43,12 @@ struct Instance {
 
 // Instances ordered by class id, then by the cloud index of their first point
 // (the fused cloud is sorted by voxel key, so ids are deterministic); id =
-// index. Cane instances need min_points cane points; node instances are
-// parts of cane regions and are kept at any size (the organ graph applies
-// its own node_min_points).
+// index. Canes are clustered with their nodes (cane+node regions), nodes
+// alone: euclidean over the whole cloud, each then given to the region
+// holding it; hdbscan within each region, nodes as their own clusters on each
+// cane (VINUM). Euclidean cane instances need min_points cane points; node
+// instances are parts of cane regions and are kept at any size (the organ
+// graph applies its own node_min_points).
 std::vector<Instance> ClusterInstances(const SemanticCloud& cloud, const ClusterParams& params);
 
 // Connected components of `points` under `tolerance`: a label per point,

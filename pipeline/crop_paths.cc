@@ -16,7 +16,9 @@ void RunGrapevine(const PipelineParams& params, const agronomy::PruningRules& ru
   }
   {
     ScopedStageTimer t(r->timings_s, "graph");
-    r->graph = BuildOrganGraph(r->instances, params.graph, rules.thickness_span);
+    r->graph = params.graph.method == "vinum"
+                   ? BuildVinumGraph(r->instances, params.graph.vinum)
+                   : BuildOrganGraph(r->instances, params.graph, rules.thickness_span);
   }
   ScopedStageTimer t(r->timings_s, "rules");
   const bool cane = TrainingOf(r->cloud, params) == "cane_pruned";

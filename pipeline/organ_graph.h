@@ -3,16 +3,21 @@
 // pruning regions (a spur with its canes).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/config.h"
 #include "pipeline/clustering.h"
 #include "pipeline/crossings.h"
+#include "pipeline/vinum_graph.h"
 #include "plants/agronomy/plant_graph.h"
 
 namespace pb::pipeline {
 
 struct GraphParams {
+  // prunebench: ours (below); vinum: the grapevine paper's (vinum_graph.h,
+  // its keys under `vinum`).
+  std::string method = "prunebench";
   double attach_distance = 0.003;  // m; a child point this close to a parent point counts
   // Share of the child's points that must be that close. A cane touches its
   // spur only at its base: about 0.3 % of the points of a 0.5 m cane.
@@ -23,9 +28,12 @@ struct GraphParams {
   double branch_min_length = 0.03;  // m; shorter side paths of an instance stay with it
   double node_merge_distance = 0.01;  // m; nodes closer than this along a cane are one node
   CrossingParams crossing;            // canes crossing or touching within one instance
+  VinumGraphParams vinum;
 
   template <class A>
   void Visit(A& a) {
+    a("method", method, "organ graph: prunebench (ours) or vinum (the grapevine paper's table 3)",
+      Choices{"prunebench", "vinum"});
     a("attach_distance", attach_distance, "child-to-parent point distance that counts as touching (m)",
       Range{0.0002, 0.05});
     a("attach_min_share", attach_min_share, "share of child points near the parent to attach",
@@ -38,6 +46,7 @@ struct GraphParams {
     a("node_merge_distance", node_merge_distance,
       "nodes of one cane closer than this along it (m) are one node", Range{0.0, 0.1});
     a("crossing", crossing, "canes crossing or touching within one instance");
+    a("vinum", vinum, "vinum: the grapevine paper's graph and thickness");
   }
 };
 

@@ -52,6 +52,22 @@ PipelineParams PipelineParams::FromPreset(const std::string& name) {
   if (name == "vinum") {
     p.crop = "grapevine";
     p.training = "spur_cordon";  // VINUM prunes spur-pruned cordons only
+    // Sec. 2.1: point-to-plane ICP against the last kept cloud, the 50 %
+    // fitness gate, the transform-threshold discard, the pose graph (the
+    // registration stage's defaults are VINUM's).
+    p.registration.method = "pose_graph";
+    // Sec. 2.3: HDBSCAN, min points its one parameter. The paper gives no
+    // value: 50, as 10 broke one arm of the ideal default vines into 40
+    // clusters of 10-225 points (25, 50 and 100 gave the same cuts there).
+    // allow_single_cluster stays off, the reference implementation's
+    // default: a class with one organ in view is then split (a vine's one
+    // cordon; the graph does not mind, a spur attaches to the piece it
+    // touches). With it on, the reference's labelling of a single cluster
+    // keeps only the points that outlive the root's last split, and most of
+    // a lone spur's points became noise.
+    p.cluster.method = "hdbscan";
+    p.cluster.hdbscan.min_points = 50;
+    p.graph.method = "vinum";
     return p;
   }
   if (name == "pepper_lowest") {

@@ -6,6 +6,7 @@
 // it with one registration method. Counters: seconds per frame and the
 // camera position RMSE in the world frame the method leaves (pose_ate_mm).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <string>
 
@@ -55,6 +56,63 @@ BENCHMARK_CAPTURE(BM_PipelinePerFrame, none, std::string("none"))->Unit(benchmar
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, frame_to_frame, std::string("frame_to_frame"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, pose_graph, std::string("pose_graph"))->Unit(benchmark::kMillisecond);
+
+// The default experiment's episode 0 (ideal sensors, six region_arc views
+// per pruning region, the vines of plants/grapevine), rendered once.
+const Scan& VineScan() {
+  static const Scan scan = [] {
+    Scan s;
+    s.config = LoadConfig<ExperimentConfig>(PB_SOURCE_DIR "/scenes/experiments/default.yaml", {});
+    const Episode episode = MakeEpisode(s.config.episode, s.config.seed, 0, s.config.file);
+    s.data = RenderEpisodeDataset(s.config.episode, episode);
+    return s;
+  }();
+  return scan;
+}
+
+// The whole pipeline of one preset per frame of the vine scan; counters: its
+// seconds per frame and the cuts it proposes.
+void BM_VinePresetPerFrame(benchmark::State& state, const std::string& preset) {
+  const Scan& scan = VineScan();
+  const pipeline::PipelineParams params = pipeline::PipelineParams::FromPreset(preset);
+  pipeline::PipelineResult result;
+  for (auto _ : state) {
+    result = pipeline::RunPipeline(scan.data.sensors, params, scan.config.episode.rules);
+    benchmark::DoNotOptimize(result.cuts.data());
+  }
+  for (const auto& [stage, seconds] : result.timings_s) state.counters[stage + "_s"] = seconds;
+  state.counters["cuts"] = double(result.cuts.size());
+  state.counters["s_per_frame"] = benchmark::Counter(double(scan.data.sensors.frames.size()),
+                                                     benchmark::Counter::kIsIterationInvariantRate |
+                                                         benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_VinePresetPerFrame, prunebench, std::string("prunebench"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VinePresetPerFrame, vinum, std::string("vinum"))->Unit(benchmark::kMillisecond);
+
+// VINUM's clustering (HDBSCAN per organ class, the nodes of each cane on
+// their own) of the vine scan's fused cloud, at min points 10 / 50 / 100.
+// The peak resident size shows there is no n x n matrix.
+void BM_HdbscanDefaultCloud(benchmark::State& state) {
+  const Scan& scan = VineScan();
+  static const SemanticCloud cloud =
+      pipeline::RunPipeline(scan.data.sensors, pipeline::PipelineParams::FromPreset("vinum"),
+                            scan.config.episode.rules)
+          .cloud;
+  pipeline::ClusterParams params = pipeline::PipelineParams::FromPreset("vinum").cluster;
+  params.hdbscan.min_points = int(state.range(0));
+  size_t instances = 0;
+  for (auto _ : state) {
+    instances = pipeline::ClusterInstances(cloud, params).size();
+    benchmark::DoNotOptimize(instances);
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["points"] = double(cloud.size());
+  state.counters["instances"] = double(instances);
+  state.counters["max_rss_mb"] = double(usage.ru_maxrss) / 1024.0;
+}
+BENCHMARK(BM_HdbscanDefaultCloud)->Arg(10)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pb::eval
