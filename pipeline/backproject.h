@@ -36,6 +36,12 @@ struct BackprojectParams {
   // included) is dropped when filtering: a speck of a label cannot be
   // checked against its neighbours, and is mostly segmentation noise.
   int filter_min_support = 6;
+  // Mask clean-up before back-projection (VINUM sec. 2): per frame and
+  // plant class, an 8-connected component of the predicted label image with
+  // fewer pixels than this is taken as a segmentation error and its depth is
+  // masked out (RemoveSmallMasks). 0: off (our stack; its baselines predate
+  // it).
+  int min_mask_px = 0;
 
   template <class A>
   void Visit(A& a) {
@@ -50,6 +56,9 @@ struct BackprojectParams {
       "depth filter: frames with less estimated noise are left unfiltered (m)", Range{0.0, 0.1});
     a("filter_min_support", filter_min_support,
       "depth filter: fewest same-label pixels in a pixel's window", Range{1, 289});
+    a("min_mask_px", min_mask_px,
+      "mask clean-up: 8-connected components of a plant label with fewer pixels lose their depth (0 = off)",
+      Range{0, 1000000});
   }
 };
 
@@ -65,6 +74,17 @@ struct BackprojectParams {
 // fitted to its window's inliers: a plane rather than the median, so that
 // sloping leaves and the sides of stems keep their slope.
 DepthImage FilterDepth(const SensorFrame& frame, const BackprojectParams& params);
+
+// VINUM's mask clean-up (sec. 2), in the domain of our segmentation: a
+// per-pixel label image, which is already one mask per class, so VINUM's
+// first step (merging overlapping masks of the same class) has nothing left
+// to merge. Its second step, removing masks too small to be anything but
+// errors, is done here: every 8-connected component of one plant label with
+// fewer than `min_mask_px` pixels gets depth 0 in `depth`, so it is not
+// back-projected (VINUM's depth masked by the segmentation; non-plant
+// pixels are dropped by back-projection already). Returns the number of
+// pixels masked out. min_mask_px <= 1 changes nothing.
+size_t RemoveSmallMasks(const LabelImage& labels, int min_mask_px, DepthImage* depth);
 
 // A filtered depth image held as its differences from the frame's depth
 // (FilterDepth changes plant pixels only): a scan's filtered frames kept for

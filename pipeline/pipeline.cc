@@ -52,6 +52,12 @@ PipelineParams PipelineParams::FromPreset(const std::string& name) {
   if (name == "vinum") {
     p.crop = "grapevine";
     p.training = "spur_cordon";  // VINUM prunes spur-pruned cordons only
+    // VINUM removes masks "too small" without a number. 12 px: a D405 at
+    // 848 px (fx ~447) sees a 5 mm node, the smallest organ it segments, as
+    // about 7 px across at its 30 cm working distance and 4.5 px at 50 cm
+    // (~20 px of area), so every organ's mask is kept while specks of up to
+    // 3 x 4 px, edge noise of the network, are dropped.
+    p.backproject.min_mask_px = 12;
     return p;
   }
   if (name == "pepper_lowest") {
@@ -88,16 +94,20 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
                            const agronomy::PruningRules& rules) {
   PipelineResult result;
   const bool filter = FilterDepthFor(stream, params);
+  const bool clean_masks = params.backproject.min_mask_px > 1;
   // With registration on, a frame is back-projected twice: its points for
-  // ICP first, then for fusion at the registered pose. The filtered depth of
-  // the first pass is kept (as its changes) for the second.
-  std::vector<std::optional<DepthChanges>> filtered(stream.frames.size());
+  // ICP first, then for fusion at the registered pose. The depth the first
+  // pass prepared (filtered, small masks removed) is kept as its changes
+  // for the second, so each frame is prepared once.
+  std::vector<std::optional<DepthChanges>> prepared(stream.frames.size());
   auto depth_of = [&](size_t k) {
     const SensorFrame& frame = stream.frames[k];
-    if (!filter) return frame.depth;
-    if (filtered[k]) return ApplyChanges(frame.depth, *filtered[k]);
-    DepthImage depth = FilterDepth(frame, params.backproject);
-    if (params.registration.method != "none") filtered[k] = ChangesOf(frame.depth, depth);
+    if (!filter && !clean_masks) return frame.depth;
+    if (prepared[k]) return ApplyChanges(frame.depth, *prepared[k]);
+    DepthImage depth = filter ? FilterDepth(frame, params.backproject) : frame.depth;
+    if (clean_masks && !depth.empty())
+      RemoveSmallMasks(frame.segmentation, params.backproject.min_mask_px, &depth);
+    if (params.registration.method != "none") prepared[k] = ChangesOf(frame.depth, depth);
     return depth;
   };
   auto cloud_of = [&](size_t k) {

@@ -89,6 +89,45 @@ TEST(Backproject, DropsNonPlantFarAndMissingPixelsAndHonoursStride) {
   EXPECT_EQ(cloud.size(), size_t(32 * 24 - 5));
 }
 
+// VINUM's mask clean-up on a label image with known components (x = cane,
+// n = node, w = wire, . = background); min_mask_px 5.
+TEST(RemoveSmallMasks, DropsTheDepthOfSmallPlantComponentsOnly) {
+  const char* rows[] = {
+      "xxxxx....n..w",  // a 5 x 3 cane block (14 px); a lone node pixel
+      "xxxxn.......n",  // a node pixel inside the block; one at the end
+      "xxxxx.x......",  // a diagonal cane chain of 5 px, 8-connected only
+      ".......x..nn.",  // a 2 x 2 node block (4 px)
+      "........x.nn.",
+      ".........x...",
+      "..........x..",
+      "ww...........",  // wire is no plant mask: never removed
+  };
+  const int w = 13, h = 8;
+  LabelImage labels(w, h, 0);
+  DepthImage depth(w, h, 0.4f);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const char c = rows[v][u];
+      labels.at(u, v) = ToId(c == 'x'   ? SemanticClass::kCane
+                             : c == 'n' ? SemanticClass::kNode
+                             : c == 'w' ? SemanticClass::kWire
+                                        : SemanticClass::kBackground);
+    }
+  const size_t removed = RemoveSmallMasks(labels, 5, &depth);
+  EXPECT_EQ(removed, 1u + 1u + 1u + 4u);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const bool small = rows[v][u] == 'n';
+      EXPECT_EQ(depth.at(u, v), small ? 0.0f : 0.4f) << u << "," << v;
+    }
+  // At 4 px the node block stays; off (0) nothing changes.
+  DepthImage again(w, h, 0.4f);
+  EXPECT_EQ(RemoveSmallMasks(labels, 4, &again), 3u);
+  EXPECT_EQ(again.at(10, 3), 0.4f);
+  DepthImage off(w, h, 0.4f);
+  EXPECT_EQ(RemoveSmallMasks(labels, 0, &off), 0u);
+}
+
 TEST(Backproject, MismatchedImagesAreAnInputError) {
   const CameraIntrinsics cam = SmallCamera();
   PlaneShot shot = MakePlaneShot(cam);

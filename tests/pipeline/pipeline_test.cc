@@ -78,6 +78,38 @@ TEST(RunPipeline, FillsEveryStageAndUsesTheReportedPoses) {
   for (const agronomy::Cut& cut : result.cuts) EXPECT_EQ(cut.region, 0);
 }
 
+// VINUM's mask clean-up runs on the depth both passes back-project: a speck
+// of cane label in every frame reaches the fused cloud without it and not
+// with it, with registration off and with ICP (whose second pass reuses the
+// prepared depth).
+TEST(RunPipeline, SmallMasksNeverReachTheFusedCloud) {
+  const testing::SpurRegion truth = testing::MakeSpurRegion({0.0080});
+  SensorStream stream = RenderRegion(truth.scene);
+  std::vector<Vec3> specks_W;
+  for (SensorFrame& frame : stream.frames)
+    for (int u : {5, 6}) {
+      frame.depth.at(u, 5) = 0.5f;
+      frame.segmentation.at(u, 5) = ToId(SemanticClass::kCane);
+      specks_W.push_back(frame.X_WC * (0.5 * stream.camera.Ray(u, 5) / stream.camera.Ray(u, 5).z()));
+    }
+  auto specks_fused = [&](const PipelineResult& r) {
+    int n = 0;
+    for (const SemanticPoint& p : r.cloud)
+      for (const Vec3& s : specks_W) n += (p.p.cast<double>() - s).norm() < 1e-4;
+    return n;
+  };
+  for (const char* method : {"none", "frame_to_frame"}) {
+    PipelineParams params;
+    params.registration.method = method;
+    const PipelineResult kept = RunPipeline(stream, params, {});
+    EXPECT_GT(specks_fused(kept), 0) << method;
+    params.backproject.min_mask_px = 3;
+    const PipelineResult cleaned = RunPipeline(stream, params, {});
+    EXPECT_EQ(specks_fused(cleaned), 0) << method;
+    EXPECT_GT(cleaned.cloud.size(), 10000u) << method << ": the organs' masks stay";
+  }
+}
+
 // The trained form picks the vine's rule set: a cordon in view means spur
 // pruning; a head without one, cane pruning; the key overrides what is seen.
 TEST(TrainingOf, FollowsTheCordonShareUnlessSet) {
