@@ -12,9 +12,9 @@ void WriteSemanticPly(const std::filesystem::path& path, const SemanticCloud& cl
       "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(cloud.size()) +
       "\nproperty float x\nproperty float y\nproperty float z\n"
       "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-      "property uchar class\nproperty float prob\nend_header\n";
+      "property uchar class\nproperty float prob\nproperty float node_prob\nend_header\n";
   const size_t header = out.size();
-  constexpr size_t kStride = 3 * 4 + 4 + 4;
+  constexpr size_t kStride = 3 * 4 + 4 + 4 + 4;
   out.resize(header + cloud.size() * kStride);
   char* dst = out.data() + header;
   for (const auto& pt : cloud) {
@@ -25,6 +25,7 @@ void WriteSemanticPly(const std::filesystem::path& path, const SemanticCloud& cl
     dst[14] = char(c[2]);
     dst[15] = char(pt.cls);
     std::memcpy(dst + 16, &pt.prob, 4);
+    std::memcpy(dst + 20, &pt.node_prob, 4);
     dst += kStride;
   }
   WriteFileAtomic(path, out);

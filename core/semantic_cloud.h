@@ -14,11 +14,17 @@ struct SemanticPoint {
   Vec3f p;            // world frame, m
   uint8_t cls = 0;    // SemanticClass id
   float prob = 1.0f;  // class probability reported by the segmentation
+  // Probability that the point is a node (VINUM sec. 2.2 keeps it beside the
+  // class probability). Our segmentation gives one label and its confidence
+  // per pixel (core/sensor_stream.h), not VINUM's overlapping instance
+  // masks, so it is `prob` where the label is node and 0 elsewhere.
+  float node_prob = 0.0f;
 };
 
 using SemanticCloud = std::vector<SemanticPoint>;
 
-// Binary little-endian PLY with x y z, class-coloured r g b, class and prob.
+// Binary little-endian PLY with x y z, class-coloured r g b, class, prob and
+// node_prob.
 // Written atomically.
 void WriteSemanticPly(const std::filesystem::path& path, const SemanticCloud& cloud);
 

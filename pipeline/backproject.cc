@@ -202,6 +202,7 @@ CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, 
   const bool has_confidence = !confidence.empty();
   PB_CHECK(camera.fx > 0 && camera.fy > 0, "camera focal lengths must be positive");
   const bool* plant = Plant().plant;
+  const uint8_t kNodeId = ToId(SemanticClass::kNode);
 
   const double inv_fx = 1.0 / camera.fx, inv_fy = 1.0 / camera.fy;
   const float max_depth = float(params.max_depth);
@@ -220,6 +221,7 @@ CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, 
       pt.p_C = Vec3((u - camera.cx) * inv_fx * z, y_over_z * z, z);
       pt.cls = lrow[u];
       pt.prob = has_confidence ? float(confidence.at(u, v)) / 255.0f : 1.0f;
+      pt.node_prob = pt.cls == kNodeId ? pt.prob : 0.0f;
       cloud.push_back(pt);
     }
   }
@@ -236,6 +238,7 @@ SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC) {
     pt.p = (R * q.p_C + t).cast<float>();
     pt.cls = q.cls;
     pt.prob = q.prob;
+    pt.node_prob = q.node_prob;
     cloud.push_back(pt);
   }
   return cloud;

@@ -103,6 +103,7 @@ struct CameraPoint {
   Vec3 p_C;
   uint8_t cls = 0;
   float prob = 1.0f;
+  float node_prob = 0.0f;  // SemanticPoint::node_prob
 };
 using CameraCloud = std::vector<CameraPoint>;
 

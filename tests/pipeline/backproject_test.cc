@@ -128,6 +128,25 @@ TEST(RemoveSmallMasks, DropsTheDepthOfSmallPlantComponentsOnly) {
   EXPECT_EQ(RemoveSmallMasks(labels, 0, &off), 0u);
 }
 
+TEST(Backproject, NodeProbabilityIsTheConfidenceOfNodePixels) {
+  const CameraIntrinsics cam = SmallCamera();
+  SensorFrame f;
+  f.depth = DepthImage(cam.width, cam.height, 0.0f);
+  f.segmentation = LabelImage(cam.width, cam.height, 0);
+  f.confidence = ConfidenceImage(cam.width, cam.height, 0);
+  f.depth.at(3, 4) = f.depth.at(5, 4) = 0.5f;
+  f.segmentation.at(3, 4) = ToId(SemanticClass::kNode);
+  f.segmentation.at(5, 4) = ToId(SemanticClass::kCane);
+  f.confidence.at(3, 4) = 153;
+  f.confidence.at(5, 4) = 230;
+  const SemanticCloud cloud = BackprojectFrame(f, cam, {});
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_FLOAT_EQ(cloud[0].node_prob, 0.6f);
+  EXPECT_FLOAT_EQ(cloud[0].prob, 0.6f);
+  EXPECT_EQ(cloud[1].node_prob, 0.0f);
+  EXPECT_FLOAT_EQ(cloud[1].prob, 230.0f / 255.0f);
+}
+
 TEST(Backproject, MismatchedImagesAreAnInputError) {
   const CameraIntrinsics cam = SmallCamera();
   PlaneShot shot = MakePlaneShot(cam);

@@ -28,6 +28,27 @@ TEST(VoxelFusion, HigherProbabilityReplacesAndTiesKeepTheFirst) {
   EXPECT_EQ(cloud[0].p, Vec3f(0.0107f, 0.0201f, 0.0309f));
 }
 
+// VINUM keeps class, class probability and node probability per point; a
+// more confident observation replaces all of them together.
+TEST(VoxelFusion, NodeProbabilityTravelsWithTheSelectedObservation) {
+  SemanticPoint node = Pt(0.0102f, 0.0203f, 0.0304f, SemanticClass::kNode, 0.7f);
+  node.node_prob = 0.7f;
+  const SemanticPoint cane = Pt(0.0107f, 0.0201f, 0.0309f, SemanticClass::kCane, 0.9f);
+  SemanticPoint weak_node = Pt(0.0101f, 0.0206f, 0.0302f, SemanticClass::kNode, 0.5f);
+  weak_node.node_prob = 0.5f;
+  VoxelFusion fusion({});
+  fusion.Add({node});
+  fusion.Add({weak_node});  // less confident: the 0.7 node stays
+  ASSERT_EQ(fusion.Cloud().size(), 1u);
+  EXPECT_FLOAT_EQ(fusion.Cloud()[0].node_prob, 0.7f);
+  fusion.Add({cane});  // more confident cane: its node_prob 0 comes with it
+  const SemanticCloud cloud = fusion.Cloud();
+  ASSERT_EQ(cloud.size(), 1u);
+  EXPECT_EQ(cloud[0].cls, ToId(SemanticClass::kCane));
+  EXPECT_FLOAT_EQ(cloud[0].prob, 0.9f);
+  EXPECT_EQ(cloud[0].node_prob, 0.0f);
+}
+
 TEST(VoxelFusion, DensePatchGivesOnePointPerVoxel) {
   FusionParams params;
   params.voxel_size = 0.001;
