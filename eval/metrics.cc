@@ -27,15 +27,6 @@ void EvalParams::Validate() const {
                      ") must be one of gates_mm");
 }
 
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return kNaN;
-  std::sort(values.begin(), values.end());
-  const double pos = q * double(values.size() - 1);
-  const size_t lo = size_t(std::floor(pos));
-  const size_t hi = std::min(values.size() - 1, lo + 1);
-  return values[lo] + (pos - double(lo)) * (values[hi] - values[lo]);
-}
-
 void Tally::Add(const Tally& other) {
   for (const auto& [k, n] : other.counts) counts[k] += n;
   for (const auto& [k, v] : other.samples) {

@@ -9,6 +9,7 @@
 
 #include "core/config.h"
 #include "core/geometry.h"
+#include "core/stats.h"  // Quantile
 #include "pipeline/pipeline.h"
 #include "plants/agronomy/plant_graph.h"
 #include "plants/plant_model.h"
@@ -74,8 +75,5 @@ Metrics ComputeMetrics(const Tally& tally, const EvalParams& params);
 
 // Metric name suffix of a gate: 10 -> "10mm", 2.5 -> "2.5mm".
 std::string GateSuffix(double gate_mm);
-
-// Quantile q in [0,1] by linear interpolation; NaN when empty.
-double Quantile(std::vector<double> values, double q);
 
 }  // namespace pb::eval
