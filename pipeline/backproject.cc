@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
+#include "pipeline/image_components.h"
 
 namespace pb::pipeline {
 namespace {
@@ -133,36 +134,14 @@ size_t RemoveSmallMasks(const LabelImage& labels, int min_mask_px, DepthImage* d
                      std::to_string(labels.height) + " but the depth image is " +
                      std::to_string(depth->width) + "x" + std::to_string(depth->height));
   if (min_mask_px <= 1) return 0;
-  const bool* plant = Plant().plant;
-  const int w = labels.width, h = labels.height;
-  // Flood fill of each component in turn; `seen` marks pixels already
-  // given to one, `component` holds the current one's pixels.
-  std::vector<uint8_t> seen(size_t(w) * h, 0);
-  std::vector<uint32_t> component;
+  const ImageComponents masks = ConnectedComponents8(labels, Plant().plant);
   size_t removed = 0;
-  for (int v0 = 0; v0 < h; ++v0)
-    for (int u0 = 0; u0 < w; ++u0) {
-      const size_t start = size_t(v0) * w + u0;
-      const uint8_t c = labels.data[start];
-      if (seen[start] || !plant[c]) continue;
-      component.assign(1, uint32_t(start));
-      seen[start] = 1;
-      for (size_t next = 0; next < component.size(); ++next) {
-        const int u = int(component[next] % w), v = int(component[next] / w);
-        for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) {
-            const int uu = u + du, vv = v + dv;
-            if (uu < 0 || uu >= w || vv < 0 || vv >= h) continue;
-            const size_t i = size_t(vv) * w + uu;
-            if (seen[i] || labels.data[i] != c) continue;
-            seen[i] = 1;
-            component.push_back(uint32_t(i));
-          }
-      }
-      if (component.size() >= size_t(min_mask_px)) continue;
-      for (uint32_t i : component) depth->data[i] = 0.0f;
-      removed += component.size();
-    }
+  for (size_t i = 0; i < labels.data.size(); ++i) {
+    const int c = masks.label.data[i];
+    if (c < 0 || masks.size[c] >= min_mask_px) continue;
+    depth->data[i] = 0.0f;
+    ++removed;
+  }
   return removed;
 }
 

@@ -1,9 +1,8 @@
 #include "pipeline/pruning_regions_2d.h"
 
-#include <algorithm>
-
 #include "core/classes.h"
 #include "core/error.h"
+#include "pipeline/image_components.h"
 
 namespace pb::pipeline {
 namespace {
@@ -13,13 +12,9 @@ Image<uint8_t> CleanLayer(const LabelImage& labels, SemanticClass cls, int min_p
   const uint8_t id = ToId(cls);
   Image<uint8_t> layer(labels.width, labels.height, 0);
   for (size_t i = 0; i < labels.data.size(); ++i) layer.data[i] = labels.data[i] == id;
-  int n = 0;
-  const Image<int> label = ConnectedComponents8(layer, &n);
-  std::vector<int> size(n, 0);
-  for (int l : label.data)
-    if (l >= 0) ++size[l];
+  const ImageComponents c = ConnectedComponents8(layer);
   for (size_t i = 0; i < layer.data.size(); ++i)
-    if (label.data[i] >= 0 && size[label.data[i]] < min_px) layer.data[i] = 0;
+    if (c.label.data[i] >= 0 && c.size[c.label.data[i]] < min_px) layer.data[i] = 0;
   return layer;
 }
 
@@ -36,52 +31,6 @@ void PruningRegions2dParams::Validate() const {
     throw InputError("kernel_px = " + std::to_string(kernel_px) + ": must be odd (a kernel centred on its pixel)");
 }
 
-Image<int> ConnectedComponents8(const Image<uint8_t>& mask, int* num_components) {
-  const int w = mask.width, h = mask.height;
-  Image<int> label(w, h, -1);
-  std::vector<int> stack;
-  int n = 0;
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      if (!mask.at(u, v) || label.at(u, v) >= 0) continue;
-      label.at(u, v) = n;
-      stack.assign(1, v * w + u);
-      while (!stack.empty()) {
-        const int p = stack.back();
-        stack.pop_back();
-        const int pu = p % w, pv = p / w;
-        for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) {
-            const int qu = pu + du, qv = pv + dv;
-            if (!mask.contains(qu, qv) || !mask.at(qu, qv) || label.at(qu, qv) >= 0) continue;
-            label.at(qu, qv) = n;
-            stack.push_back(qv * w + qu);
-          }
-      }
-      ++n;
-    }
-  *num_components = n;
-  return label;
-}
-
-Image<uint8_t> DilateSquare(const Image<uint8_t>& mask, int k) {
-  PB_CHECK(k >= 1 && k % 2 == 1, "dilation kernel edge must be odd");
-  const int w = mask.width, h = mask.height, r = k / 2;
-  // A square kernel is separable: a row pass, then a column pass, each
-  // setting a pixel when any pixel within r of it is set.
-  Image<uint8_t> rows(w, h, 0);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u)
-      if (mask.at(u, v))
-        for (int x = std::max(0, u - r); x <= std::min(w - 1, u + r); ++x) rows.at(x, v) = 1;
-  Image<uint8_t> out(w, h, 0);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u)
-      if (rows.at(u, v))
-        for (int y = std::max(0, v - r); y <= std::min(h - 1, v + r); ++y) out.at(u, y) = 1;
-  return out;
-}
-
 PruningRegions2d FindPruningRegions2d(const LabelImage& labels, const PruningRegions2dParams& params) {
   const Image<uint8_t> S = CleanLayer(labels, SemanticClass::kStem, params.min_component_px);
   const Image<uint8_t> P = CleanLayer(labels, SemanticClass::kPetiole, params.min_component_px);
@@ -91,8 +40,9 @@ PruningRegions2d FindPruningRegions2d(const LabelImage& labels, const PruningReg
   PruningRegions2d out;
   out.mask = Intersection(DilateSquare(roots, k), P);
 
-  int n = 0;
-  const Image<int> label = ConnectedComponents8(out.mask, &n);
+  const ImageComponents regions = ConnectedComponents8(out.mask);
+  const Image<int>& label = regions.label;
+  const int n = int(regions.size.size());
   std::vector<double> su(n, 0.0), sv(n, 0.0);
   out.points.assign(n, PruningPoint2d{});
   for (int v = 0; v < label.height; ++v)

@@ -10,9 +10,10 @@
 //      with the original (step 1) P layer: the pruning regions. The centre
 //      of each connected region is a 2D pruning point.
 //
-// Our own small image code rather than OpenCV's connectedComponents and
-// dilate, which the paper used: the pipeline has no OpenCV dependency, and a
-// box dilation and an 8-connected labelling are a few lines each.
+// Our own small image code (image_components.h) rather than OpenCV's
+// connectedComponents and dilate, which the paper used: the pipeline has no
+// OpenCV dependency, and a box dilation and an 8-connected labelling are a
+// few lines each.
 #pragma once
 
 #include <cstdint>
@@ -58,12 +59,5 @@ struct PruningRegions2d {
 };
 
 PruningRegions2d FindPruningRegions2d(const LabelImage& labels, const PruningRegions2dParams& params);
-
-// 8-connected components of the set pixels of `mask`: a label per pixel
-// (-1 where unset), numbered in raster order of their first pixel.
-Image<int> ConnectedComponents8(const Image<uint8_t>& mask, int* num_components);
-
-// Dilation of a binary mask by a centred k x k all-ones kernel (k odd).
-Image<uint8_t> DilateSquare(const Image<uint8_t>& mask, int k);
 
 }  // namespace pb::pipeline

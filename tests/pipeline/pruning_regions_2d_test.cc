@@ -58,25 +58,5 @@ TEST(PruningRegions2d, WithoutNoiseRemovalASpeckOfStemMakesARoot) {
   EXPECT_GE(r.points[2].u, 40.0);
 }
 
-TEST(PruningRegions2d, DilationIsCentredAndComponentsEightConnected) {
-  Image<uint8_t> dot(9, 9, 0);
-  dot.at(4, 4) = 1;
-  const Image<uint8_t> d = DilateSquare(dot, 7);
-  int set = 0;
-  for (int v = 0; v < 9; ++v)
-    for (int u = 0; u < 9; ++u) {
-      set += d.at(u, v);
-      EXPECT_EQ(d.at(u, v), (u >= 1 && u <= 7 && v >= 1 && v <= 7) ? 1 : 0);
-    }
-  EXPECT_EQ(set, 49);
-  Image<uint8_t> diagonal(4, 4, 0);
-  diagonal.at(0, 0) = diagonal.at(1, 1) = diagonal.at(3, 3) = 1;
-  int n = 0;
-  const Image<int> label = ConnectedComponents8(diagonal, &n);
-  EXPECT_EQ(n, 2);
-  EXPECT_EQ(label.at(1, 1), label.at(0, 0));
-  EXPECT_NE(label.at(3, 3), label.at(0, 0));
-}
-
 }  // namespace
 }  // namespace pb::pipeline
