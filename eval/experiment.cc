@@ -4,6 +4,8 @@
 
 #include "eval/arm_reach.h"
 #include "eval/figures.h"
+#include "eval/vinum_table4.h"
+#include "sim/trajectory.h"
 
 namespace pb::eval {
 
@@ -50,6 +52,8 @@ EpisodeResult RunEpisode(const ExperimentConfig& config, int index, const std::f
   {
     ScopedStageTimer t(ep.timing_s, "eval");
     ep.tally = ScoreEpisode({plant, dataset.X_WC_true, result, reach ? &*reach : nullptr}, config.eval);
+    if (WantsVinumTable4(config))
+      ep.tally.Add(RegionUseTally(result, int(sim::TrajectoryTargets(config.episode.trajectory, plant).size())));
     ep.metrics = ComputeMetrics(ep.tally, config.eval);
     if (!figure_dir.empty())
       WriteEpisodeFigure(figure_dir / ("episode_" + std::to_string(index) + ".png"), plant, result.cloud,

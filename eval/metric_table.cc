@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "eval/trajectory_metrics.h"
+#include "eval/vinum_table4.h"
 
 namespace pb::eval {
 namespace {
@@ -33,11 +34,10 @@ bool HasFrames(const Tally& t) { return t.Count("frames_captured") > 0; }
 bool HasPoses(const Tally& t) { return !t.Samples("pose_error_mm").empty(); }
 bool HasPosePairs(const Tally& t) { return !t.Samples("pose_rpe_mm").empty(); }
 
-double Mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return v.empty() ? kNaN : sum / double(v.size());
-}
+template <const char* kKey>
+double RegionMean(const Tally& t, const EvalParams&, double) { return SampleMean(t.Samples(kKey)); }
+template <const char* kKey>
+double RegionSd(const Tally& t, const EvalParams&, double) { return SampleSd(t.Samples(kKey)); }
 
 double MeanPerEpisode(const Tally& t, const char* key) {
   return Ratio(t.Count(key), t.Count("episodes_with_frames"), kNaN);
@@ -183,6 +183,42 @@ const std::vector<MetricDef> kTable = {
        return "points of the fused cloud per episode (table 4: points)";
      },
      [](const Tally& t, const EvalParams&, double) { return MeanPerEpisode(t, "fused_points"); }, &HasFrames},
+    // VINUM table 4 per region (eval/vinum_table4.h): only where asked for.
+    {"region_frames_captured_mean", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "frames per scanned region (VINUM table 4: captured, its mean over regions)";
+     },
+     &RegionMean<kRegionFramesCaptured>, &HasRegionUse},
+    {"region_frames_captured_sd", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "their standard deviation over regions (n - 1)"; },
+     &RegionSd<kRegionFramesCaptured>, &HasRegionUse},
+    {"region_frames_not_matched_mean", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "frames per region not matched (table 4)"; },
+     &RegionMean<kRegionFramesNotMatched>, &HasRegionUse},
+    {"region_frames_not_matched_sd", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "their standard deviation over regions"; },
+     &RegionSd<kRegionFramesNotMatched>, &HasRegionUse},
+    {"region_frames_discarded_mean", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "frames per region discarded (table 4)"; },
+     &RegionMean<kRegionFramesDiscarded>, &HasRegionUse},
+    {"region_frames_discarded_sd", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "their standard deviation over regions"; },
+     &RegionSd<kRegionFramesDiscarded>, &HasRegionUse},
+    {"region_frames_used_mean", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "frames per region fused (table 4: used)"; },
+     &RegionMean<kRegionFramesUsed>, &HasRegionUse},
+    {"region_frames_used_sd", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "their standard deviation over regions"; },
+     &RegionSd<kRegionFramesUsed>, &HasRegionUse},
+    {"region_fused_points_mean", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "fused points per region: the episode's fused cloud over the regions scanned (table 4: merged "
+              "point cloud size)";
+     },
+     &RegionMean<kRegionFusedPoints>, &HasRegionUse},
+    {"region_fused_points_sd", "per region", Better::kNeither,
+     [](const EvalParams&, double) -> std::string { return "their standard deviation over regions"; },
+     &RegionSd<kRegionFusedPoints>, &HasRegionUse},
     {"truth_reachable_rate", "1", Better::kHigher,
      [](const EvalParams&, double) -> std::string {
        return "arm: share of true cuts the arm reaches with a collision-free approach (planned from the true cut)";
@@ -195,7 +231,7 @@ const std::vector<MetricDef> kTable = {
      [](const EvalParams&, double) -> std::string {
        return "arm: mean over true cuts of the reachability index, the share of sampled approaches that work";
      },
-     [](const Tally& t, const EvalParams&, double) { return Mean(t.Samples("reach_truth_index")); }, &HasArm},
+     [](const Tally& t, const EvalParams&, double) { return SampleMean(t.Samples("reach_truth_index")); }, &HasArm},
     {"proposed_reachable_rate", "1", Better::kHigher,
      [](const EvalParams&, double) -> std::string {
        return "arm: share of proposed cuts the arm reaches, planned from the proposed cut, checked in the true scene";
@@ -218,6 +254,7 @@ const std::vector<MetricDef> kTable = {
 }  // namespace
 
 bool HasArm(const Tally& t) { return t.Count("arm_episodes") > 0; }
+bool HasRegionUse(const Tally& t) { return !t.Samples(kRegionFramesCaptured).empty(); }
 
 bool MetricDef::per_gate() const { return name.find("<G>") != std::string::npos; }
 

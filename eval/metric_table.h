@@ -42,6 +42,8 @@ const std::vector<MetricDef>& MetricTable();
 // The `present` test of the arm's metrics: tallies with reachability (an
 // arm model other than none).
 bool HasArm(const Tally& tally);
+// The `present` test of VINUM's table 4 per region (eval/vinum_table4.h).
+bool HasRegionUse(const Tally& tally);
 
 // The entry of a metric name, resolving per-gate names ("cut_f1_5mm");
 // nullptr when no entry has it.

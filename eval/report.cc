@@ -7,6 +7,7 @@
 
 #include "eval/arm_reach.h"
 #include "eval/metric_table.h"
+#include "eval/vinum_table4.h"
 #include "git_revision.h"  // generated at build time: PB_GIT_REV
 
 namespace pb::eval {
@@ -233,11 +234,13 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
        << " | " << Cell(Get(e.metrics, "cut_error_mm_median"), 2) << " | ![episode " << e.index
        << "](figures/episode_" << e.index << ".png) |\n";
   }
+  if (WantsVinumTable4(config)) os << VinumTable4Markdown(config, result);
   if (config.episode.arm.enabled()) os << ArmSection(config, result);
   os << "\n## Metric definitions\n\n";
   for (const auto& [name, def] : MetricDefinitions(config.eval)) {
     const MetricDef* entry = FindMetric(name);
     if (entry && entry->present == &HasArm) continue;  // in the arm's section
+    if (entry && entry->present == &HasRegionUse && !WantsVinumTable4(config)) continue;
     os << "- `" << name << "`: " << def << "\n";
   }
   os << "\nTotals and rates are over all episodes (counts summed, errors pooled).\n";
