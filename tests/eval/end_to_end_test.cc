@@ -71,3 +71,33 @@ TEST(EndToEnd, PepperLabFindsTheLowestPetiole) {
 
 }  // namespace
 }  // namespace pb::eval
+
+namespace pb::eval {
+namespace {
+
+// Issue 13: the VINUM stack as published (pipeline.preset=vinum) on the
+// smoke vines with ideal sensors and true poses. Its pose-graph registration
+// is part of the stack; on exact poses its ICP still moves them (about 1 mm
+// ATE on the default vines), which doubles surfaces a little and costs some
+// cuts. With the reported poses used as they are, it reaches 0.9.
+TEST(EndToEnd, VinumStackOnIdealVines) {
+  const std::string file = std::string(PB_SOURCE_DIR) + "/scenes/experiments/smoke.yaml";
+  const ExperimentConfig as_published =
+      LoadConfig<ExperimentConfig>(file, {"seed=11", "pipeline.preset=vinum"});
+  ASSERT_EQ(as_published.pipeline.cluster.method, "hdbscan");
+  ASSERT_EQ(as_published.pipeline.graph.method, "vinum");
+  const Metrics a = RunExperiment(as_published, "", nullptr).metrics;
+  EXPECT_GE(a.at("cut_precision"), 0.9);
+  EXPECT_GE(a.at("cut_recall"), 0.85);
+  const ExperimentConfig true_poses = LoadConfig<ExperimentConfig>(
+      file, {"seed=11", "pipeline.preset=vinum", "pipeline.registration.method=none"});
+  const Metrics b = RunExperiment(true_poses, "", nullptr).metrics;
+  EXPECT_GE(b.at("cut_precision"), 0.9);
+  EXPECT_GE(b.at("cut_recall"), 0.9);
+  EXPECT_GE(b.at("cut_type_accuracy"), 0.9);
+  RecordProperty("vinum_cut_recall", std::to_string(a.at("cut_recall")));
+  RecordProperty("vinum_no_registration_cut_recall", std::to_string(b.at("cut_recall")));
+}
+
+}  // namespace
+}  // namespace pb::eval

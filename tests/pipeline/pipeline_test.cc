@@ -183,3 +183,44 @@ TEST(ChooseCrop, ThePathWhoseClassesHoldMostPoints) {
 
 }  // namespace
 }  // namespace pb::pipeline
+
+namespace pb::pipeline {
+namespace {
+
+PipelineParams ReadPipeline(const std::string& yaml) {
+  return ReadConfigNode<PipelineParams>(YAML::Load(yaml), "test.yaml", "pipeline");
+}
+
+TEST(PipelinePreset, FillsTheStackAndSingleKeysOverrideIt) {
+  EXPECT_EQ(ReadPipeline("{}").preset, "prunebench");
+  EXPECT_EQ(ReadPipeline("{}").cluster.method, "euclidean");
+  const PipelineParams vinum = ReadPipeline("preset: vinum");
+  EXPECT_EQ(vinum.cluster.method, "hdbscan");
+  EXPECT_EQ(vinum.graph.method, "vinum");
+  EXPECT_EQ(vinum.registration.method, "pose_graph");
+  EXPECT_EQ(vinum.training, "spur_cordon");
+  // A key of the block overrides the preset's value, whatever its order.
+  const PipelineParams mixed = ReadPipeline("cluster: {method: euclidean}\npreset: vinum");
+  EXPECT_EQ(mixed.cluster.method, "euclidean");
+  EXPECT_EQ(mixed.graph.method, "vinum");
+  // The resolved config reads back to the same stack.
+  const PipelineParams again = ReadPipeline(ToYaml(mixed));
+  EXPECT_EQ(ToYaml(again), ToYaml(mixed));
+  EXPECT_EQ(ReadPipeline("preset: pepper_lowest").crop, "pepper");
+}
+
+TEST(PipelinePreset, AnUnknownNameIsRefusedWithTheValidOnes) {
+  try {
+    ReadPipeline("preset: vinnum");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("test.yaml:1"), std::string::npos) << m;
+    EXPECT_NE(m.find("pipeline.preset"), std::string::npos) << m;
+    EXPECT_NE(m.find("vinnum"), std::string::npos) << m;
+    EXPECT_NE(m.find("prunebench, vinum, pepper_lowest"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace pb::pipeline
