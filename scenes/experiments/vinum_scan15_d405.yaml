@@ -18,6 +18,13 @@
 # from 1.46 to 0.42 mm, but the world-frame error does not (2.8 -> 3.1 mm):
 # most of it is the hand-eye offset, which ICP between frames cannot see
 # (issue 11's closing note has the numbers).
+# The paper's own stack: `pipeline.preset=vinum` (README "The stacks under
+# test"; pose-graph registration included) gives cut F1 0.342 here (0.933
+# with ideal sensors) against our stack's 0.494 (1.000); its report.md puts
+# VINUM's table 4 (frames captured, not matched, discarded, used, merged
+# points per region) beside the paper's. The paper captured 61.6 images per
+# region at 1 Hz while the arm moved; this scan takes one per pose (15):
+# `trajectory.views_between=3` gives 57.
 name: vinum_scan15_d405
 seed: 1
 episodes: 4
