@@ -6,6 +6,8 @@
 
 #include "eval/arm_reach.h"
 #include "eval/figures.h"
+#include "eval/vinum_table4.h"
+#include "sim/trajectory.h"
 
 namespace pb::eval {
 namespace {
@@ -119,6 +121,8 @@ EpisodeResult RunEpisode(const ExperimentConfig& experiment, int index, const st
   {
     ScopedStageTimer t(ep.timing_s, "eval");
     ep.tally = ScoreEpisode({plant, dataset.X_WC_true, result, reach ? &*reach : nullptr}, config.eval);
+    if (WantsVinumTable4(config))
+      ep.tally.Add(RegionUseTally(result, int(sim::TrajectoryTargets(config.episode.trajectory, plant).size())));
     ep.metrics = ComputeMetrics(ep.tally, config.eval);
     if (!figure_dir.empty())
       WriteEpisodeFigure(figure_dir / (stem + ".png"), plant, result.cloud,
