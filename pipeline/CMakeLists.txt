@@ -23,5 +23,11 @@ target_link_libraries(prunebench_pipeline PRIVATE pcl_common pcl_kdtree pcl_sear
 # GCC 12 at -O3 reports -Warray-bounds inside Eigen as PCL's point-to-plane
 # estimation instantiates it (a false positive in system headers).
 set_source_files_properties(registration.cc PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+# Vid2Cuts keyframe selection measures blur with OpenCV's Laplacian; its
+# headers stay in keyframes.cc.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_sources(prunebench_pipeline PRIVATE keyframes.cc)
+target_link_libraries(prunebench_pipeline PRIVATE opencv_core opencv_imgproc)
+target_include_directories(prunebench_pipeline SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # Datasets on disk: reads only what a robot records (dataset_reader.h).
 target_sources(prunebench_pipeline PRIVATE dataset_reader.cc)
