@@ -12,15 +12,8 @@ namespace {
 
 const Vec3 kPoint(0.1, 0.05, 1.0);
 
-CameraIntrinsics SmallCamera() {
-  CameraIntrinsics c;
-  c.width = 64;
-  c.height = 48;
-  c.fx = c.fy = 60;
-  c.cx = 32;
-  c.cy = 24;
-  return c;
-}
+// 64 x 48, 56 degrees wide (a half field of view of 28 degrees).
+CameraIntrinsics SmallCamera() { return CameraIntrinsics::FromHfov(64, 48, 56.0 * M_PI / 180, 0.1, 3.0); }
 
 // Keyframes of one stream, each with its pose kept beside the stream (the
 // frames' own reported poses are left wrong: the given poses must be used).
