@@ -53,6 +53,7 @@ KeyframeScore ScoreFrame(const SensorFrame& frame, size_t index, const KeyframeP
 }  // namespace
 
 KeyframeSelection SelectKeyframes(const SensorStream& stream, const KeyframeParams& params) {
+  PB_CHECK(params.sectors >= 1 && params.frames_per_sector >= 1, "KeyframeParams out of range");
   const size_t n = stream.frames.size();
   KeyframeSelection out;
   out.frames.reserve(n);
