@@ -1,16 +1,20 @@
 // The whole pipeline per frame on a rendered scan, for the registration
-// budget (issue 11: at most 25 ms per frame amortised with pose_graph on).
-// The scan is episode 0 of scenes/experiments/pepper_lab.yaml with the
-// handheld_slam pose preset (a 640x480 L515-like view, reported poses
-// drifting as SLAM's do), rendered once; each benchmark runs RunPipeline on
-// it with one registration method, or with a whole preset's stack.
-// Counters: seconds per frame, the camera position RMSE in the world frame
-// the method leaves (pose_ate_mm), and per stage its wall ms per frame
-// (<stage>_ms).
+// budget (issue 11: at most 25 ms per frame amortised with pose_graph on)
+// and the cost of each stack (issue 13). Two scans, each rendered once:
+//  - pepper: episode 0 of scenes/experiments/pepper_lab.yaml with the
+//    handheld_slam pose preset (a 640x480 L515-like view, reported poses
+//    drifting as SLAM's do);
+//  - vine: episode 0 of scenes/experiments/default.yaml (ideal sensors, six
+//    region_arc views per pruning region).
+// Each benchmark runs RunPipeline on one with one registration method, or
+// with a whole preset's stack. Counters: seconds per frame, the camera
+// position RMSE in the world frame the method leaves (pose_ate_mm), the
+// cuts proposed, and per stage its wall ms per frame (<stage>_ms).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <string>
+#include <vector>
 
 #include "core/config.h"
 #include "eval/experiment.h"
@@ -25,21 +29,28 @@ struct Scan {
   sim::Dataset data;
 };
 
+// Episode 0 of an experiment file, rendered.
+Scan RenderScan(const std::string& experiment, const std::vector<std::string>& overrides) {
+  Scan s;
+  s.config = LoadConfig<ExperimentConfig>(experiment, overrides);
+  const Episode episode = MakeEpisode(s.config.episode, s.config.seed, 0, s.config.file);
+  s.data = RenderEpisodeDataset(s.config.episode, episode);
+  return s;
+}
+
 const Scan& PepperScan() {
-  static const Scan scan = [] {
-    Scan s;
-    s.config = LoadConfig<ExperimentConfig>(PB_SOURCE_DIR "/scenes/experiments/pepper_lab.yaml",
-                                            {"pose.preset=handheld_slam"});
-    const Episode episode = MakeEpisode(s.config.episode, s.config.seed, 0, s.config.file);
-    s.data = RenderEpisodeDataset(s.config.episode, episode);
-    return s;
-  }();
+  static const Scan scan =
+      RenderScan(PB_SOURCE_DIR "/scenes/experiments/pepper_lab.yaml", {"pose.preset=handheld_slam"});
   return scan;
 }
 
-// Runs the pipeline with `params` on the scan; counters as above.
-void RunPerFrame(benchmark::State& state, const pipeline::PipelineParams& params) {
-  const Scan& scan = PepperScan();
+const Scan& VineScan() {
+  static const Scan scan = RenderScan(PB_SOURCE_DIR "/scenes/experiments/default.yaml", {});
+  return scan;
+}
+
+// Runs the pipeline with `params` on `scan`; counters as above.
+void RunPerFrame(benchmark::State& state, const Scan& scan, const pipeline::PipelineParams& params) {
   pipeline::PipelineResult result;
   for (auto _ : state) {
     result = pipeline::RunPipeline(scan.data.sensors, params, scan.config.episode.rules);
@@ -49,6 +60,7 @@ void RunPerFrame(benchmark::State& state, const pipeline::PipelineParams& params
   const auto errors = tally.samples.find("pose_error_mm");
   state.counters["pose_ate_mm"] = errors == tally.samples.end() ? -1.0 : Rms(errors->second);
   state.counters["frames"] = double(scan.data.sensors.frames.size());
+  state.counters["cuts"] = double(result.cuts.size());
   // The last run's stages, wall ms per frame (pepper_lowest: regions_2d is
   // the 2D pruning regions, lowest_region the 3D step).
   for (const auto& [stage, s] : result.timings_s)
@@ -62,12 +74,13 @@ void RunPerFrame(benchmark::State& state, const pipeline::PipelineParams& params
 void BM_PipelinePerFrame(benchmark::State& state, const std::string& method) {
   pipeline::PipelineParams params = PepperScan().config.pipeline;
   params.registration.method = method;
-  RunPerFrame(state, params);
+  RunPerFrame(state, PepperScan(), params);
 }
 
-// A whole stack as `pipeline.preset` selects it (its own registration).
+// A whole stack as `pipeline.preset` selects it (its own registration), on
+// the pepper scan.
 void BM_PresetPerFrame(benchmark::State& state, const std::string& preset) {
-  RunPerFrame(state, pipeline::PipelineParams::FromPreset(preset));
+  RunPerFrame(state, PepperScan(), pipeline::PipelineParams::FromPreset(preset));
 }
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, none, std::string("none"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PipelinePerFrame, frame_to_frame, std::string("frame_to_frame"))
@@ -78,34 +91,9 @@ BENCHMARK_CAPTURE(BM_PipelinePerFrame, pose_graph, std::string("pose_graph"))->U
 BENCHMARK_CAPTURE(BM_PresetPerFrame, pepper_lowest, std::string("pepper_lowest"))
     ->Unit(benchmark::kMillisecond);
 
-// The default experiment's episode 0 (ideal sensors, six region_arc views
-// per pruning region, the vines of plants/grapevine), rendered once.
-const Scan& VineScan() {
-  static const Scan scan = [] {
-    Scan s;
-    s.config = LoadConfig<ExperimentConfig>(PB_SOURCE_DIR "/scenes/experiments/default.yaml", {});
-    const Episode episode = MakeEpisode(s.config.episode, s.config.seed, 0, s.config.file);
-    s.data = RenderEpisodeDataset(s.config.episode, episode);
-    return s;
-  }();
-  return scan;
-}
-
-// The whole pipeline of one preset per frame of the vine scan; counters: its
-// seconds per frame and the cuts it proposes.
+// A whole stack on the vine scan.
 void BM_VinePresetPerFrame(benchmark::State& state, const std::string& preset) {
-  const Scan& scan = VineScan();
-  const pipeline::PipelineParams params = pipeline::PipelineParams::FromPreset(preset);
-  pipeline::PipelineResult result;
-  for (auto _ : state) {
-    result = pipeline::RunPipeline(scan.data.sensors, params, scan.config.episode.rules);
-    benchmark::DoNotOptimize(result.cuts.data());
-  }
-  for (const auto& [stage, seconds] : result.timings_s) state.counters[stage + "_s"] = seconds;
-  state.counters["cuts"] = double(result.cuts.size());
-  state.counters["s_per_frame"] = benchmark::Counter(double(scan.data.sensors.frames.size()),
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  RunPerFrame(state, VineScan(), pipeline::PipelineParams::FromPreset(preset));
 }
 BENCHMARK_CAPTURE(BM_VinePresetPerFrame, prunebench, std::string("prunebench"))
     ->Unit(benchmark::kMillisecond);
