@@ -22,22 +22,11 @@ constexpr SemanticClass kWoodOrder[] = {SemanticClass::kTrunk, SemanticClass::kC
                                         SemanticClass::kArm, SemanticClass::kSpur,
                                         SemanticClass::kCane};
 
-// The organ graph of REFERENCE section 1: trunk -> cordon; cordon -> arm,
-// spur, cane; arm -> spur, cane; spur -> cane.
+// The organ graph of REFERENCE section 1: trunk -> cordon, then VINUM's
+// table 3 (cordon -> arm, spur, cane; arm -> spur, cane; spur -> cane).
 bool MayAttach(SemanticClass child, SemanticClass parent) {
-  switch (child) {
-    case SemanticClass::kCordon:
-      return parent == SemanticClass::kTrunk;
-    case SemanticClass::kArm:
-      return parent == SemanticClass::kCordon;
-    case SemanticClass::kSpur:
-      return parent == SemanticClass::kCordon || parent == SemanticClass::kArm;
-    case SemanticClass::kCane:
-      return parent == SemanticClass::kSpur || parent == SemanticClass::kArm ||
-             parent == SemanticClass::kCordon;
-    default:
-      return false;
-  }
+  return (child == SemanticClass::kCordon && parent == SemanticClass::kTrunk) ||
+         IsTable3Parent(child, parent);
 }
 
 bool IsWood(SemanticClass c) {

@@ -21,21 +21,6 @@ using agronomy::PlantGraph;
 constexpr SemanticClass kOrder[] = {SemanticClass::kCordon, SemanticClass::kArm,
                                     SemanticClass::kSpur, SemanticClass::kCane};
 
-// Table 3 of the paper.
-bool IsParentClass(SemanticClass child, SemanticClass parent) {
-  switch (child) {
-    case SemanticClass::kArm:
-      return parent == SemanticClass::kCordon;
-    case SemanticClass::kSpur:
-      return parent == SemanticClass::kCordon || parent == SemanticClass::kArm;
-    case SemanticClass::kCane:
-      return parent == SemanticClass::kCordon || parent == SemanticClass::kArm ||
-             parent == SemanticClass::kSpur;
-    default:
-      return false;
-  }
-}
-
 // An instance's points (a cane's with its node points: the cane organ holds
 // its nodes) and the organ it became.
 struct Piece {
@@ -130,6 +115,20 @@ double DistanceToCordon(const std::vector<Piece>& pieces, const Vec3& p) {
 
 }  // namespace
 
+bool IsTable3Parent(SemanticClass child, SemanticClass parent) {
+  switch (child) {
+    case SemanticClass::kArm:
+      return parent == SemanticClass::kCordon;
+    case SemanticClass::kSpur:
+      return parent == SemanticClass::kCordon || parent == SemanticClass::kArm;
+    case SemanticClass::kCane:
+      return parent == SemanticClass::kCordon || parent == SemanticClass::kArm ||
+             parent == SemanticClass::kSpur;
+    default:
+      return false;
+  }
+}
+
 PlantGraph BuildVinumGraph(const std::vector<Instance>& instances, const VinumGraphParams& params) {
   std::vector<Piece> pieces;
   for (SemanticClass cls : kOrder)
@@ -156,7 +155,7 @@ PlantGraph BuildVinumGraph(const std::vector<Instance>& instances, const VinumGr
     const std::vector<uint32_t>* contact = nullptr;
     for (const auto& [other, pts] : touching) {
       const int o = pieces[other].organ;
-      if (o < 0 || !IsParentClass(organ.cls, organs[o].cls)) continue;
+      if (o < 0 || !IsTable3Parent(organ.cls, organs[o].cls)) continue;
       if (!contact || pts.size() > contact->size()) {
         organ.parent = o;
         contact = &pts;

@@ -51,6 +51,10 @@ struct VinumGraphParams {
   }
 };
 
+// Table 3 of the paper: whether an organ of class `parent` may carry one of
+// class `child` (cordon -> arm, spur, cane; arm -> spur, cane; spur -> cane).
+bool IsTable3Parent(SemanticClass child, SemanticClass parent);
+
 // Organs are ordered cordon, arm, spur, cane (each by instance id), then
 // nodes by cane and attach_s; organ id = index. Organs whose skeleton cannot
 // be traced (too few points) are left out.
