@@ -1,0 +1,142 @@
+// The Vid2Cuts vine graph on small synthetic vines: a trunk, a cordon and two
+// parallel canes 3 cm apart; a cane broken by a short and by a long gap.
+#include "pipeline/vine_graph.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/pipeline/synthetic.h"
+
+namespace pb::pipeline {
+namespace {
+
+using testing::Scene;
+using testing::Tube;
+
+constexpr double kCaneX[2] = {0.20, 0.23};  // 3 cm apart
+
+// A vertical trunk 2 cm in radius from z = 0.3 up to the cordon at z = 0.95,
+// the cordon along x to 0.4, two vertical canes (4 mm radius) rising 30 cm
+// from its axis; seen from the front.
+SemanticCloud SmallVine() {
+  Scene scene;
+  scene.tubes.push_back(Tube{{{0, 0, 0.3}, {0, 0, 0.95}}, 0.02, SemanticClass::kTrunk});
+  scene.tubes.push_back(Tube{{{0, 0, 0.95}, {0.4, 0, 0.95}}, 0.015, SemanticClass::kCordon});
+  for (double x : kCaneX) scene.tubes.push_back(Tube{{{x, 0, 0.95}, {x, 0, 1.25}}, 0.004, SemanticClass::kCane});
+  return testing::SampleFacing(scene, Vec3(0.2, -1.0, 0.9), 0.002);
+}
+
+// A vertical cane without trunk: 20 cm, a gap, 10 cm more.
+SemanticCloud BrokenCane(double gap) {
+  Scene scene;
+  scene.tubes.push_back(Tube{{{0, 0, 1.0}, {0, 0, 1.2}}, 0.004, SemanticClass::kCane});
+  scene.tubes.push_back(Tube{{{0, 0, 1.2 + gap}, {0, 0, 1.3 + gap}}, 0.004, SemanticClass::kCane});
+  return testing::SampleFacing(scene, Vec3(0, -1.0, 1.1), 0.002);
+}
+
+// Which of the two canes a cane vertex is on.
+int CaneOf(const VineVertex& v) { return v.p.x() < 0.5 * (kCaneX[0] + kCaneX[1]) ? 0 : 1; }
+
+TEST(VineGraph, SmallVineIsOneTreeRootedAtTheTrunkBottom) {
+  const VineGraph g = BuildVineGraph(SmallVine(), {});
+  ASSERT_GT(g.vertices.size(), 50u);
+  EXPECT_EQ(g.num_components, 1);
+  ASSERT_GE(g.root, 0);
+  EXPECT_EQ(g.vertices[g.root].cls, SemanticClass::kTrunk);
+  for (const VineVertex& v : g.vertices) EXPECT_GE(v.p.z(), g.vertices[g.root].p.z());
+  EXPECT_LT(g.vertices[g.root].p.z(), 0.3 + VineGraphParams{}.vertex_spacing);
+  EXPECT_EQ(g.order.size(), g.vertices.size());
+  EXPECT_EQ(g.order.front(), uint32_t(g.root));
+}
+
+TEST(VineGraph, CanesReachTheRootThroughTheCordon) {
+  const VineGraph g = BuildVineGraph(SmallVine(), {});
+  const size_t n = g.vertices.size();
+  int canes_seen = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (g.vertices[i].cls != SemanticClass::kCane) continue;
+    ++canes_seen;
+    // Towards the trunk: wood never gets younger on the way to the root,
+    // and the way passes the cordon.
+    bool through_cordon = false;
+    int v = int(i), steps = 0;
+    for (; g.parent[v] >= 0 && steps <= int(n); ++steps) {
+      const int p = g.parent[v];
+      EXPECT_GE(WoodRank(g.vertices[p].cls), WoodRank(g.vertices[v].cls)) << "vertex " << v;
+      through_cordon = through_cordon || g.vertices[p].cls == SemanticClass::kCordon;
+      v = p;
+    }
+    EXPECT_EQ(v, g.root) << "cane vertex " << i << " does not reach the root";
+    EXPECT_TRUE(through_cordon) << "cane vertex " << i;
+    // Its parent is not above it (the tree runs from the cane base up).
+    const int p = g.parent[i];
+    if (g.vertices[p].cls == SemanticClass::kCane) {
+      EXPECT_LE(g.vertices[p].p.z(), g.vertices[i].p.z() + 0.5 * VineGraphParams{}.vertex_spacing);
+    }
+  }
+  EXPECT_GT(canes_seen, 40);
+}
+
+// The canes' tips are 3 cm apart, within the same-age bridge distance, but
+// each points up, not at the other: the angle rule keeps them apart.
+TEST(VineGraph, NoEdgeBetweenParallelCanes) {
+  const VineGraph g = BuildVineGraph(SmallVine(), {});
+  for (const auto* list : {&g.edges, &g.bridges})
+    for (const auto& [a, b] : *list) {
+      const VineVertex &va = g.vertices[a], &vb = g.vertices[b];
+      if (va.cls == SemanticClass::kCane && vb.cls == SemanticClass::kCane) {
+        EXPECT_EQ(CaneOf(va), CaneOf(vb)) << "edge " << a << "-" << b;
+      }
+    }
+}
+
+TEST(VineGraph, ShortGapIsBridged) {
+  const VineGraph g = BuildVineGraph(BrokenCane(0.02), {});
+  EXPECT_EQ(g.num_components, 1);
+  EXPECT_FALSE(g.bridges.empty());
+  EXPECT_EQ(g.order.size(), g.vertices.size());
+  // No trunk: the root is the lowest vertex.
+  for (const VineVertex& v : g.vertices) EXPECT_GE(v.p.z(), g.vertices[g.root].p.z());
+}
+
+TEST(VineGraph, LongGapIsNotBridgedAndTheTreeSpansTheLargerPiece) {
+  const double gap = 0.08;  // longer than same_age.max_distance
+  ASSERT_GT(gap, VineGraphParams{}.same_age.max_distance);
+  const VineGraph g = BuildVineGraph(BrokenCane(gap), {});
+  EXPECT_EQ(g.num_components, 2);
+  size_t lower = 0;
+  for (size_t i = 0; i < g.vertices.size(); ++i) {
+    const bool in_lower = g.vertices[i].p.z() < 1.2 + 0.5 * gap;
+    lower += in_lower;
+    EXPECT_EQ(g.component[i], in_lower ? 0 : 1);
+  }
+  EXPECT_EQ(g.order.size(), lower);
+  for (uint32_t i : g.order) EXPECT_LT(g.vertices[i].p.z(), 1.2 + 0.5 * gap);
+}
+
+TEST(VineGraph, SameCloudSameGraph) {
+  const SemanticCloud cloud = SmallVine();
+  const VineGraph a = BuildVineGraph(cloud, {}), b = BuildVineGraph(cloud, {});
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (size_t i = 0; i < a.vertices.size(); ++i) {
+    EXPECT_EQ(a.vertices[i].p, b.vertices[i].p);
+    EXPECT_EQ(a.vertices[i].members, b.vertices[i].members);
+  }
+  EXPECT_EQ(a.edges, b.edges);
+  EXPECT_EQ(a.bridges, b.bridges);
+  EXPECT_EQ(a.parent, b.parent);
+  EXPECT_EQ(a.order, b.order);
+}
+
+TEST(VineGraph, EdgeDistanceBelowTheSpacingIsRefused) {
+  VineGraphParams params;
+  params.edge_distance = 0.5 * params.vertex_spacing;
+  try {
+    params.Validate();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("edge_distance (0.004)"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pb::pipeline
