@@ -89,6 +89,12 @@ void PlaceVertices(const SemanticCloud& cloud, double spacing, std::vector<VineV
   }
 }
 
+std::vector<Vec3f> Positions(const std::vector<VineVertex>& v) {
+  std::vector<Vec3f> p(v.size());
+  for (size_t i = 0; i < v.size(); ++i) p[i] = v[i].p;
+  return p;
+}
+
 // Nodes are one-year wood for edges and bridges.
 SemanticClass EdgeClass(SemanticClass c) { return c == SemanticClass::kNode ? SemanticClass::kCane : c; }
 
@@ -111,8 +117,7 @@ bool EdgeInCylinder(const std::vector<VineVertex>& v, const std::vector<std::vec
 // before the long ones across them.
 void ConnectWithinClasses(const std::vector<VineVertex>& v, const VineGraphParams& params,
                           std::vector<Pair>* edges, std::vector<std::vector<uint32_t>>* adj) {
-  std::vector<Vec3f> p(v.size());
-  for (size_t i = 0; i < v.size(); ++i) p[i] = v[i].p;
+  const std::vector<Vec3f> p = Positions(v);
   const PointGrid grid(p, params.edge_distance);
   std::vector<Candidate> pairs;
   grid.ForEachUniquePairWithin(params.edge_distance, [&](uint32_t i, uint32_t j, float d2) {
@@ -149,8 +154,7 @@ double MaxAngle(const VineBridgeParams& b, double d) {
 void Bridge(const std::vector<VineVertex>& v, const VineGraphParams& params, DisjointSets* sets,
             std::vector<Pair>* bridges) {
   const size_t n = v.size();
-  std::vector<Vec3f> p(n);
-  for (size_t i = 0; i < n; ++i) p[i] = v[i].p;
+  const std::vector<Vec3f> p = Positions(v);
   // The initial components: a bridge joins two of them.
   DisjointSets initial = *sets;
   std::vector<char> is_end(n, 1);

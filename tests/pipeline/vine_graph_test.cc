@@ -89,6 +89,38 @@ TEST(VineGraph, NoEdgeBetweenParallelCanes) {
     }
 }
 
+// A thin straight cane: one column of vertices. Without the cylinder rule
+// each vertex also reaches the one after next (a triangle); with it the
+// edges form a single path.
+TEST(VineGraph, CylinderRuleLeavesAPathAlongAThinCane) {
+  Scene scene;
+  scene.tubes.push_back(Tube{{{0, 0, 1.0}, {0, 0, 1.3}}, 0.001, SemanticClass::kCane});
+  const SemanticCloud cloud = testing::SampleFacing(scene, Vec3(0, -1.0, 1.1), 0.001);
+  const VineGraph g = BuildVineGraph(cloud, {});
+  ASSERT_GT(g.vertices.size(), 20u);
+  EXPECT_EQ(g.edges.size(), g.vertices.size() - 1);
+  std::vector<int> degree(g.vertices.size(), 0);
+  for (const auto& [a, b] : g.edges) ++degree[a], ++degree[b];
+  for (int d : degree) EXPECT_LE(d, 2);
+  VineGraphParams no_cylinder;
+  no_cylinder.cylinder_radius = 0;
+  EXPECT_GT(BuildVineGraph(cloud, no_cylinder).edges.size(), g.vertices.size());
+}
+
+// A node (a bud ball on the cane) gets vertices of its own and joins its
+// cane's tree: nodes are one-year wood for the edges.
+TEST(VineGraph, NodeHasVerticesInTheCanesTree) {
+  Scene scene;
+  scene.tubes.push_back(Tube{{{0, 0, 1.0}, {0, 0, 1.3}}, 0.004, SemanticClass::kCane});
+  scene.balls.push_back(testing::Ball{Vec3(0, -0.004, 1.15), 0.004, SemanticClass::kNode});
+  const VineGraph g = BuildVineGraph(testing::SampleFacing(scene, Vec3(0, -1.0, 1.1), 0.002), {});
+  int nodes = 0;
+  for (const VineVertex& v : g.vertices) nodes += v.cls == SemanticClass::kNode;
+  EXPECT_GE(nodes, 1);
+  EXPECT_EQ(g.num_components, 1);
+  EXPECT_EQ(g.order.size(), g.vertices.size());
+}
+
 TEST(VineGraph, ShortGapIsBridged) {
   const VineGraph g = BuildVineGraph(BrokenCane(0.02), {});
   EXPECT_EQ(g.num_components, 1);
