@@ -121,7 +121,8 @@ void ConnectWithinClasses(const std::vector<VineVertex>& v, const VineGraphParam
   const PointGrid grid(p, params.edge_distance);
   std::vector<Candidate> pairs;
   grid.ForEachUniquePairWithin(params.edge_distance, [&](uint32_t i, uint32_t j, float d2) {
-    if (EdgeClass(v[i].cls) == EdgeClass(v[j].cls) && d2 > 0) pairs.push_back({d2, std::min(i, j), std::max(i, j)});
+    if (EdgeClass(v[i].cls) == EdgeClass(v[j].cls) && d2 > 0)
+      pairs.push_back({d2, std::min(i, j), std::max(i, j)});
   });
   std::sort(pairs.begin(), pairs.end());
   for (const Candidate& c : pairs) {

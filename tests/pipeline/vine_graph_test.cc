@@ -21,7 +21,8 @@ SemanticCloud SmallVine() {
   Scene scene;
   scene.tubes.push_back(Tube{{{0, 0, 0.3}, {0, 0, 0.95}}, 0.02, SemanticClass::kTrunk});
   scene.tubes.push_back(Tube{{{0, 0, 0.95}, {0.4, 0, 0.95}}, 0.015, SemanticClass::kCordon});
-  for (double x : kCaneX) scene.tubes.push_back(Tube{{{x, 0, 0.95}, {x, 0, 1.25}}, 0.004, SemanticClass::kCane});
+  for (double x : kCaneX)
+    scene.tubes.push_back(Tube{{{x, 0, 0.95}, {x, 0, 1.25}}, 0.004, SemanticClass::kCane});
   return testing::SampleFacing(scene, Vec3(0.2, -1.0, 0.9), 0.002);
 }
 
