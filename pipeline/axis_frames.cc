@@ -22,18 +22,26 @@ std::vector<Vec3> Smooth121(const std::vector<Vec3>& v) {
   return out;
 }
 
-Polyline PrincipalLine(const std::vector<Vec3f>& pts, const std::vector<uint32_t>& idx,
-                       const Vec3& from) {
-  Vec3 mean = Vec3::Zero();
-  for (uint32_t i : idx) mean += pts[i].cast<double>();
-  mean /= double(std::max<size_t>(idx.size(), 1));
+PointSpread SpreadOf(const std::vector<Vec3f>& pts, const std::vector<uint32_t>* idx) {
+  const size_t n = idx ? idx->size() : pts.size();
+  const auto at = [&](size_t k) { return pts[idx ? (*idx)[k] : k].cast<double>(); };
+  PointSpread out;
+  for (size_t k = 0; k < n; ++k) out.mean += at(k);
+  out.mean /= double(std::max<size_t>(n, 1));
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (uint32_t i : idx) {
-    const Vec3 d = pts[i].cast<double>() - mean;
+  for (size_t k = 0; k < n; ++k) {
+    const Vec3 d = at(k) - out.mean;
     C += d * d.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  Vec3 dir = eig.eigenvectors().col(2);
+  out.axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvectors();
+  return out;
+}
+
+Polyline PrincipalLine(const std::vector<Vec3f>& pts, const std::vector<uint32_t>& idx,
+                       const Vec3& from) {
+  const PointSpread spread = SpreadOf(pts, &idx);
+  const Vec3& mean = spread.mean;
+  Vec3 dir = spread.axes.col(2);
   if (dir.dot(mean - from) < 0) dir = -dir;
   double lo = 0, hi = 0;
   for (uint32_t i : idx) {

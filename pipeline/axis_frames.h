@@ -46,6 +46,15 @@ std::vector<Vec3> DistinctVertices(const std::vector<Vec3>& in);
 // One pass of [1 2 1] / 4 smoothing; the end vertices stay.
 std::vector<Vec3> Smooth121(const std::vector<Vec3>& v);
 
+// The mean of points and their principal directions, the eigenvectors of
+// their scatter matrix: axes.col(2) the direction of most spread, col(0) of
+// least. `idx` (optional) picks the points of `pts` used.
+struct PointSpread {
+  Vec3 mean = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+PointSpread SpreadOf(const std::vector<Vec3f>& pts, const std::vector<uint32_t>* idx = nullptr);
+
 // Line through the points `idx` of `pts` along their principal direction,
 // spanning their extent, oriented from `from` towards the far end.
 Polyline PrincipalLine(const std::vector<Vec3f>& pts, const std::vector<uint32_t>& idx,

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/stats.h"
+#include "pipeline/axis_frames.h"
 #include "pipeline/circle_fit.h"  // Vec2
 
 namespace pb::pipeline {
@@ -18,18 +19,11 @@ LateralThickness MeasureLateralThickness(const std::vector<Vec3f>& cane_points,
   if (int(cane_points.size()) < std::max(params.min_points, 2)) return out;
 
   // The main direction: the first principal axis of the points.
-  Vec3 mean = Vec3::Zero();
-  for (const Vec3f& p : cane_points) mean += p.cast<double>();
-  mean /= double(cane_points.size());
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  for (const Vec3f& p : cane_points) {
-    const Vec3 d = p.cast<double>() - mean;
-    C += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
-  const Vec3 axis = eig.eigenvectors().col(2);
+  const PointSpread spread = SpreadOf(cane_points);
+  const Vec3& mean = spread.mean;
+  const Vec3 axis = spread.axes.col(2);
   // A basis (e1, e2) of the cross-section plane.
-  const Vec3 e1 = eig.eigenvectors().col(1), e2 = eig.eigenvectors().col(0);
+  const Vec3 e1 = spread.axes.col(1), e2 = spread.axes.col(0);
   out.axis = axis;
 
   // Equal segments over the points' extent along the axis.

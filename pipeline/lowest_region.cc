@@ -1,7 +1,6 @@
 #include "pipeline/lowest_region.h"
 
-#include <Eigen/Dense>
-
+#include "pipeline/axis_frames.h"
 #include "pipeline/clustering.h"
 
 namespace pb::pipeline {
@@ -10,18 +9,9 @@ namespace {
 RegionGroup MakeGroup(std::vector<Vec3f> points) {
   RegionGroup g;
   g.points = std::move(points);
-  for (const Vec3f& p : g.points) g.centre += p.cast<double>();
-  g.centre /= double(g.points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3f& p : g.points) {
-    const Vec3 d = p.cast<double>() - g.centre;
-    cov += d * d.transpose();
-  }
-  if (g.points.size() >= 2) {
-    // Eigenvalues ascend: the last vector is the direction of most spread.
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    g.axis = eig.eigenvectors().col(2).normalized();
-  }
+  const PointSpread spread = SpreadOf(g.points);
+  g.centre = spread.mean;
+  if (g.points.size() >= 2) g.axis = spread.axes.col(2).normalized();
   return g;
 }
 
