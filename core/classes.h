@@ -51,4 +51,14 @@ inline SemanticClass FromId(uint8_t id) { return static_cast<SemanticClass>(id);
 SemanticClass FromPepperPaperLabel(int label);
 SemanticClass FromVid2CutsLabel(std::string_view label);
 
+// Vid2Cuts' secondary classes (cut wounds, dry wood, buds): labels a network
+// gives on top of the primary class of a pixel, so a pixel can be cane and
+// bud at once. Stored as bit flags (the dataset's secondary/ images, a fused
+// point's `secondary`).
+enum SecondaryFlag : uint8_t {
+  kSecondaryWound = 1,  // an old cut wound (the flat end of pruned wood)
+  kSecondaryDry = 2,    // dry (dead) wood
+  kSecondaryBud = 4,    // a bud, basal or on a count node
+};
+
 }  // namespace pb

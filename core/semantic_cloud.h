@@ -19,6 +19,9 @@ struct SemanticPoint {
   // per pixel (core/sensor_stream.h), not VINUM's overlapping instance
   // masks, so it is `prob` where the label is node and 0 elsewhere.
   float node_prob = 0.0f;
+  // Secondary labels (SecondaryFlag bits, core/classes.h) of the observation
+  // the point took its class from; 0 without a secondary output.
+  uint8_t secondary = 0;
 };
 
 using SemanticCloud = std::vector<SemanticPoint>;
