@@ -118,7 +118,9 @@ bool InsideValidInterval(const plants::Organ& organ, const agronomy::Cut& cut, c
                          double tolerance) {
   if (organ.skeleton.size() < 2) return false;
   const plants::OrganProjection at = plants::ProjectOntoOrgan(organ, p);
-  return at.s >= cut.valid_s0 && at.s <= cut.valid_s1 && at.distance <= at.radius + tolerance;
+  // Projection rounding (1e-9 m) must not put a cut on its interval's end outside it.
+  constexpr double kSlack = 1e-9;
+  return at.s >= cut.valid_s0 - kSlack && at.s <= cut.valid_s1 + kSlack && at.distance <= at.radius + tolerance;
 }
 
 }  // namespace pb::eval

@@ -30,6 +30,13 @@ double F1(const Tally& t, double gate_mm) {
 }
 
 bool HasLowestPetiole(const Tally& t) { return t.Count("lowest_truth") > 0; }
+bool HasGrades(const Tally& t) { return t.Count("gentle_episodes") > 0; }
+
+template <const char* kGrade>
+double GradeShare(const Tally& t, const EvalParams&, double) {
+  return Ratio(t.Count(std::string("grade_") + kGrade), t.Count("graded_cuts"), kNaN);
+}
+constexpr char kGood[] = "good", kNeutral[] = "neutral", kPoor[] = "poor", kFatal[] = "fatal";
 bool HasFrames(const Tally& t) { return t.Count("frames_captured") > 0; }
 bool HasPoses(const Tally& t) { return !t.Samples("pose_error_mm").empty(); }
 bool HasPosePairs(const Tally& t) { return !t.Samples("pose_rpe_mm").empty(); }
@@ -129,6 +136,37 @@ const std::vector<MetricDef> kTable = {
      },
      [](const Tally& t, const EvalParams&, double) { return Quantile(t.Samples("lowest_error_mm"), 0.5); },
      &HasLowestPetiole},
+    // Vid2Cuts' grades of gentle-pruning cuts (eval/cut_grades.h).
+    {"grade_good_share", "1", Better::kHigher,
+     [](const EvalParams&, double g) {
+       return "cane pruning: share of proposed cuts graded good (matched at " + Mm(g) +
+              " to a true cut of the same type, inside its valid interval)";
+     },
+     &GradeShare<kGood>, &HasGrades},
+    {"grade_neutral_share", "1", Better::kNeither,
+     [](const EvalParams&, double) -> std::string {
+       return "cane pruning: share graded neutral (not good, removes only wood the truth removes too)";
+     },
+     &GradeShare<kNeutral>, &HasGrades},
+    {"grade_poor_share", "1", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "cane pruning: share graded poor (cuts wood the truth keeps, no chosen cane lost; or off the plant)";
+     },
+     &GradeShare<kPoor>, &HasGrades},
+    {"grade_fatal_share", "1", Better::kLower,
+     [](const EvalParams&, double) -> std::string {
+       return "cane pruning: share graded fatal (removes a fruiting cane or future spur the truth keeps, or the "
+              "wood carrying one)";
+     },
+     &GradeShare<kFatal>, &HasGrades},
+    {"scenario_agreement", "1", Better::kHigher,
+     [](const EvalParams&, double) -> std::string {
+       return "cane pruning: share of vines whose proposed cuts follow the truth's scenario (1-3, Vid2Cuts IV-E2)";
+     },
+     [](const Tally& t, const EvalParams&, double) {
+       return Ratio(t.Count("scenario_agree"), t.Count("gentle_episodes"), kNaN);
+     },
+     &HasGrades},
     {"frames_unused_rate", "1", Better::kLower,
      [](const EvalParams&, double) -> std::string {
        return "share of frames the pipeline did not fuse (no depth, or not matched or discarded by registration)";

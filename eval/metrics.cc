@@ -6,6 +6,7 @@
 
 #include "core/file_io.h"
 #include "eval/arm_reach.h"
+#include "eval/cut_grades.h"
 #include "eval/matching.h"
 #include "eval/metric_table.h"
 #include "eval/trajectory_metrics.h"
@@ -107,6 +108,7 @@ Tally ScoreCuts(const plants::PlantModel& truth, const std::vector<agronomy::Cut
 Tally ScoreEpisode(const EpisodeOutcome& outcome, const EvalParams& params) {
   const pipeline::PipelineResult& r = outcome.result;
   Tally t = ScoreCuts(outcome.truth, r.cuts, params);
+  t.Add(GradeTally(outcome.truth, r.cuts, params));
   t.Add(ScorePoses(outcome.X_WC_true, r.poses, r.frame_use));
   t.counts["frames_used"] = double(std::count(r.frame_use.begin(), r.frame_use.end(), pipeline::FrameUse::kUsed));
   t.counts["fused_points"] = double(r.cloud.size());

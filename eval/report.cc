@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "eval/arm_reach.h"
+#include "eval/cut_grades.h"
 #include "eval/metric_table.h"
 #include "eval/path_agreement.h"
 #include "eval/vinum_table4.h"
@@ -250,6 +251,7 @@ std::string ReportMarkdown(const ExperimentConfig& config, const ExperimentResul
        << "](figures/" << EpisodeStem(e.index, e.variant) << ".png) |\n";
   }
   if (WantsVinumTable4(config)) os << VinumTable4Markdown(config, result);
+  os << CutGradesMarkdown(result.metrics);
   if (config.episode.arm.enabled()) os << ArmSection(config, result);
   os << "\n## Metric definitions\n\n";
   for (const auto& [name, def] : MetricDefinitions(config.eval)) {
