@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "pipeline/disjoint_sets.h"
 #include "pipeline/neighbors.h"
+#include "pipeline/vine_crossings.h"
 
 namespace pb::pipeline {
 
@@ -207,7 +208,108 @@ void Bridge(const std::vector<VineVertex>& v, const VineGraphParams& params, Dis
     if (sets->Union(c.a, c.b)) bridges->push_back({c.a, c.b});
 }
 
+// Indices of the chain's vertices that Douglas-Peucker keeps between its
+// ends (exclusive) for the tolerance.
+void KeepForShape(const std::vector<VineVertex>& v, const std::vector<uint32_t>& chain, size_t lo,
+                  size_t hi, double tolerance, std::vector<char>* kept) {
+  if (hi <= lo + 1) return;
+  const Vec3 a = v[chain[lo]].p.cast<double>(), b = v[chain[hi]].p.cast<double>();
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  double worst = -1;
+  size_t at = lo;
+  for (size_t k = lo + 1; k < hi; ++k) {
+    const Vec3 p = v[chain[k]].p.cast<double>();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d = (p - (a + t * ab)).norm();
+    if (d > worst) worst = d, at = k;
+  }
+  if (worst <= tolerance) return;
+  (*kept)[chain[at]] = 1;
+  KeepForShape(v, chain, lo, at, tolerance, kept);
+  KeepForShape(v, chain, at, hi, tolerance, kept);
+}
+
 }  // namespace
+
+std::vector<std::vector<uint32_t>> TreeAdjacency(const VineGraph& g) {
+  std::vector<std::vector<uint32_t>> adj(g.vertices.size());
+  for (size_t i = 0; i < g.parent.size(); ++i)
+    if (g.parent[i] >= 0) adj[i].push_back(uint32_t(g.parent[i])), adj[g.parent[i]].push_back(uint32_t(i));
+  for (auto& l : adj) std::sort(l.begin(), l.end());
+  return adj;
+}
+
+void RootTree(const std::vector<std::vector<uint32_t>>& adj, VineGraph* g) {
+  const size_t n = g->vertices.size();
+  g->parent.assign(n, -1);
+  g->order.clear();
+  if (g->root < 0) return;
+  std::vector<char> seen(n, 0);
+  g->order.push_back(uint32_t(g->root));
+  seen[g->root] = 1;
+  for (size_t k = 0; k < g->order.size(); ++k) {
+    const uint32_t i = g->order[k];
+    std::vector<uint32_t> next = adj[i];
+    std::sort(next.begin(), next.end());
+    for (uint32_t j : next)
+      if (!seen[j]) seen[j] = 1, g->parent[j] = int(i), g->order.push_back(j);
+  }
+}
+
+std::vector<std::vector<uint32_t>> TreeChildren(const VineGraph& g) {
+  std::vector<std::vector<uint32_t>> children(g.vertices.size());
+  for (uint32_t i = 0; i < g.parent.size(); ++i)
+    if (g.parent[i] >= 0) children[g.parent[i]].push_back(i);
+  return children;
+}
+
+std::vector<char> SimplifyVineTree(const SemanticCloud& cloud, const VineGraph& g,
+                                   const VineGraphParams& params) {
+  const auto& v = g.vertices;
+  std::vector<char> kept(v.size(), 0);
+  // Twigs: side subtrees shorter than twig_length along the tree, except
+  // the tallest child of each vertex (its way on).
+  std::vector<double> height(v.size(), 0.0);
+  auto edge = [&](uint32_t c) { return double((v[c].p - v[g.parent[c]].p).norm()); };
+  for (size_t k = g.order.size(); k-- > 1;) {
+    const uint32_t c = g.order[k];
+    height[g.parent[c]] = std::max(height[g.parent[c]], height[c] + edge(c));
+  }
+  std::vector<char> twig(v.size(), 0);
+  std::vector<int> branches(v.size(), 0);  // children that are no twigs
+  for (uint32_t c : g.order) {
+    const int p = g.parent[c];
+    if (p < 0) continue;
+    const bool tallest = height[c] + edge(c) >= height[p];
+    twig[c] = twig[p] || (!tallest && height[c] + edge(c) < params.twig_length);
+    branches[p] += !twig[c];
+  }
+  // The essential vertices.
+  for (uint32_t i : g.order) {
+    int wounds = 0;
+    for (uint32_t m : v[i].members) wounds += (cloud[m].secondary & kSecondaryWound) != 0;
+    const int p = g.parent[i];
+    const bool wound = !v[i].members.empty() && wounds >= params.wound_share * double(v[i].members.size());
+    const bool class_change = p >= 0 && !twig[i] && v[p].cls != v[i].cls;
+    kept[i] = v[i].cls == SemanticClass::kNode || wound || class_change ||
+              (!twig[i] && (p < 0 || branches[i] != 1));
+    // Both sides of a class change: one organ ends, the other starts.
+    if (class_change) kept[p] = 1;
+  }
+  // The chain up from each essential vertex to the next one, shape-kept.
+  const std::vector<char> essential = kept;
+  for (uint32_t i : g.order) {
+    if (!essential[i] || g.parent[i] < 0) continue;
+    std::vector<uint32_t> chain{i};
+    for (int p = g.parent[i]; p >= 0; p = g.parent[p]) {
+      chain.push_back(uint32_t(p));
+      if (essential[p]) break;
+    }
+    KeepForShape(v, chain, 0, chain.size() - 1, params.simplify_tolerance, &kept);
+  }
+  return kept;
+}
 
 VineGraph BuildVineGraph(const SemanticCloud& cloud, const VineGraphParams& params) {
   VineGraph g;
@@ -257,17 +359,12 @@ VineGraph BuildVineGraph(const SemanticCloud& cloud, const VineGraphParams& para
     for (uint32_t i = 0; i < n; ++i)
       if (g.component[i] == 0 && lower(g.root, i)) g.root = int(i);
 
-  // Breadth first from the root, neighbours by index.
-  std::vector<char> seen(n, 0);
-  g.order.push_back(uint32_t(g.root));
-  seen[g.root] = 1;
-  for (size_t k = 0; k < g.order.size(); ++k) {
-    const uint32_t i = g.order[k];
-    std::sort(tree_adj[i].begin(), tree_adj[i].end());
-    for (uint32_t j : tree_adj[i])
-      if (!seen[j]) seen[j] = 1, g.parent[j] = int(i), g.order.push_back(j);
-  }
+  RootTree(tree_adj, &g);
   PB_CHECK(g.order.size() == size[roots[0]], "the spanning tree misses vertices of its component");
+
+  // Steps 5 and 6.
+  g.splits = SplitVineCrossings(params.crossing, &g);
+  g.kept = SimplifyVineTree(cloud, g, params);
   return g;
 }
 

@@ -13,11 +13,23 @@
 //     paper gives none for v_a against v_b there);
 //  4. the minimum spanning tree (Kruskal) of the largest component, rooted
 //     at its lowest trunk vertex, as parent pointers and the order from the
-//     root.
-// Not there yet: the X/H/Y crossing split (the paper's algorithm 1, with its
-// h_search_dist = 3 and y_search_dist = 7), simplification, and the vertex
-// attributes (thickness, bud direction, cut wounds). Scale is taken as known
-// (our clouds are metric; the paper scales by the wire distance).
+//     root;
+//  5. the X/H/Y crossing split, the paper's algorithm 1 (vine_crossings.h);
+//  6. simplification: the vertices that represent nodes, cut wounds,
+//     junctions, branch ends and class changes are kept, and of the others
+//     those a Douglas-Peucker pass needs to keep each chain between kept
+//     vertices within simplify_tolerance of the full chain ("some
+//     non-essential vertices are kept such that the edges adhere more
+//     closely to the actual shape"). Simplification only marks vertices
+//     (`kept`): the tree keeps every vertex, so later steps still have the
+//     points of the whole chain (vine_organs.h fits thickness on them).
+//     On wood wider than the spacing the vertices form a ladder that the
+//     tree combs into side steps: a side subtree no longer than
+//     twig_length (from its junction, along the tree) is a twig, which
+//     makes no junction and no branch end (ours).
+// The vertex attributes (thickness, bud direction) are the organs' in
+// vine_organs.h. Scale is taken as known (our clouds are metric; the paper
+// scales by the wire distance).
 //
 // The paper gives no number for the spacing, distances or angles ("these
 // weights and thresholds were determined experimentally"): every default
@@ -44,6 +56,7 @@
 #include "core/classes.h"
 #include "core/config.h"
 #include "core/semantic_cloud.h"
+#include "pipeline/vine_crossings.h"
 
 namespace pb::pipeline {
 
@@ -91,6 +104,21 @@ struct VineGraphParams {
   // Onto older wood: an offshoot leaves laterally, so the angles are wider;
   // it should touch its parent, so the gap is short. Ours: 4 cm, 90 to 60 deg.
   VineBridgeParams to_older{0.04, 90.0, 60.0};
+  // Step 5 (defaults in vine_crossings.h).
+  VineCrossingParams crossing;
+  // Step 6: largest distance of a dropped vertex from the simplified chain
+  // (m). Ours: 5 mm. On a cane the vertices zigzag across its visible strip
+  // by about its radius (they are centroids of surface patches), which is
+  // no shape to follow; a bend departs from its chord by centimetres.
+  double simplify_tolerance = 0.005;
+  // Longest side subtree (m, along the tree from its junction) that is a
+  // twig of the ladder rather than a branch. Ours: 1.2 cm, 1.5 spacings,
+  // more than the side steps across a cane's visible strip (a diameter),
+  // less than a bud's distance from the cane axis plus a spacing.
+  double twig_length = 0.012;
+  // Share of a vertex's members flagged as a cut wound for the vertex to
+  // represent a wound (step 6 keeps it). Ours: half, a majority vote.
+  double wound_share = 0.5;
 
   template <class A>
   void Visit(A& a) {
@@ -103,6 +131,13 @@ struct VineGraphParams {
       "radius of the segment vertices a local direction is averaged over (m)", Range{0.001, 0.2});
     a("same_age", same_age, "bridges between components of the same wood age");
     a("to_older", to_older, "bridges from a component onto older wood");
+    a("crossing", crossing, "algorithm 1: splitting X/H/Y crossings in the spanning tree");
+    a("simplify_tolerance", simplify_tolerance,
+      "largest distance of a dropped vertex from the simplified chain (m)", Range{0.0, 0.1});
+    a("twig_length", twig_length, "longest side subtree that is a twig, not a branch (m)",
+      Range{0.0, 0.2});
+    a("wound_share", wound_share, "share of wound-flagged members that makes a vertex a wound",
+      Range{0.0, 1.0});
   }
   void Validate() const;
 };
@@ -124,14 +159,32 @@ struct VineGraph {
   // The spanning tree of component 0: the root (-1 when the graph is
   // empty), each vertex's parent (-1 for the root and outside the tree) and
   // the tree's vertices breadth first from the root.
+  // After step 5 vertices a split cut off without a way back are outside
+  // the tree too.
   int root = -1;
   std::vector<int> parent;
   std::vector<uint32_t> order;
+  CrossingSplits splits;  // step 5
+  // Step 6: 1 for the vertices the simplified graph keeps (tree vertices
+  // only); a kept vertex's simplified parent is its nearest kept ancestor.
+  std::vector<char> kept;
 };
 
 // Wood age rank of a grapevine class: 0 one-year (cane, node), 1 spur, 2 arm,
 // 3 cordon, 4 trunk; -1 for a class the graph leaves out.
 int WoodRank(SemanticClass c);
+
+// Undirected adjacency of the tree (from the parent pointers), neighbours by
+// index.
+std::vector<std::vector<uint32_t>> TreeAdjacency(const VineGraph& g);
+// Sets g->parent and g->order breadth first from g->root over `adj`
+// (neighbours by index); vertices not reached get parent -1.
+void RootTree(const std::vector<std::vector<uint32_t>>& adj, VineGraph* g);
+// Each tree vertex's children, by index.
+std::vector<std::vector<uint32_t>> TreeChildren(const VineGraph& g);
+// Step 6 on g's tree: `kept` per vertex.
+std::vector<char> SimplifyVineTree(const SemanticCloud& cloud, const VineGraph& g,
+                                   const VineGraphParams& params);
 
 VineGraph BuildVineGraph(const SemanticCloud& cloud, const VineGraphParams& params);
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "tests/pipeline/synthetic.h"
 
 namespace pb::pipeline {
@@ -158,6 +160,85 @@ TEST(VineGraph, SameCloudSameGraph) {
   EXPECT_EQ(a.bridges, b.bridges);
   EXPECT_EQ(a.parent, b.parent);
   EXPECT_EQ(a.order, b.order);
+}
+
+TEST(VineGraph, SmallVineHasNoCrossingToSplit) {
+  const VineGraph g = BuildVineGraph(SmallVine(), {});
+  EXPECT_EQ(g.splits.x + g.splits.h + g.splits.y, 0);
+  EXPECT_EQ(g.order.size(), g.vertices.size());
+}
+
+// Distance from p to the segment a-b.
+double SegmentDistance(const Vec3f& p, const Vec3f& a, const Vec3f& b) {
+  const Vec3f ab = b - a;
+  const float t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0f, 1.0f) : 0.0f;
+  return (p - (a + t * ab)).norm();
+}
+
+// A cane bent from horizontal to vertical with two nodes, on the small vine.
+SemanticCloud BentVine() {
+  Scene scene;
+  scene.tubes.push_back(Tube{{{0, 0, 0.3}, {0, 0, 0.95}}, 0.02, SemanticClass::kTrunk});
+  scene.tubes.push_back(Tube{{{0, 0, 0.95}, {0.4, 0, 0.95}}, 0.015, SemanticClass::kCordon});
+  const std::vector<Vec3> axis = testing::BentAxis({0.2, 0, 0.95}, {1, 0, 0}, 0.05, 0.06, 0.2, 0.005);
+  scene.tubes.push_back(Tube{axis, 0.004, SemanticClass::kCane});
+  for (double s : {0.12, 0.22})
+    scene.balls.push_back(testing::Ball{testing::PointAlong(axis, s) + Vec3(0, -0.004, 0), 0.005,
+                                        SemanticClass::kNode});
+  return testing::SampleFacing(scene, Vec3(0.2, -1.0, 0.9), 0.002);
+}
+
+TEST(VineGraph, SimplificationKeepsNodesJunctionsEndsAndTheShape) {
+  const SemanticCloud cloud = BentVine();
+  const VineGraph g = BuildVineGraph(cloud, {});
+  ASSERT_EQ(g.kept.size(), g.vertices.size());
+  // On the cane (a narrow ladder of vertices) most go; on the trunk and
+  // the cordon, wider than the spacing, more of the tree's junctions stay.
+  size_t cane = 0, cane_kept = 0;
+  int tip = -1;
+  for (uint32_t i : g.order) {
+    const VineVertex& v = g.vertices[i];
+    const int p = g.parent[i];
+    cane += v.cls == SemanticClass::kCane;
+    cane_kept += v.cls == SemanticClass::kCane && g.kept[i];
+    if (v.cls == SemanticClass::kCane && (tip < 0 || v.p.z() > g.vertices[tip].p.z())) tip = int(i);
+    if (p < 0 || v.cls == SemanticClass::kNode) {
+      EXPECT_TRUE(g.kept[i]) << "root or node vertex " << i << " dropped";
+    }
+  }
+  ASSERT_GE(tip, 0);
+  EXPECT_TRUE(g.kept[tip]) << "the cane's end is dropped";
+  // The cane's junction with the cordon.
+  int junctions = 0;
+  for (uint32_t i : g.order) {
+    const int p = g.parent[i];
+    if (p >= 0 && g.vertices[i].cls == SemanticClass::kCane && g.vertices[p].cls == SemanticClass::kCordon) {
+      ++junctions;
+      EXPECT_TRUE(g.kept[i] && g.kept[p]) << "junction " << p << "-" << i;
+    }
+  }
+  EXPECT_EQ(junctions, 1);
+  ASSERT_GT(cane, 30u);
+  EXPECT_LT(cane_kept, cane / 3) << "simplification keeps too much of the cane";
+  // Each dropped vertex lies within the tolerance of the simplified edge
+  // between its kept neighbours along the chain; the bend keeps some
+  // vertices that are not essential.
+  const double tol = VineGraphParams{}.simplify_tolerance;
+  int shape_kept = 0;
+  const auto children = TreeChildren(g);
+  for (uint32_t i : g.order) {
+    if (!g.kept[i] || g.parent[i] < 0) continue;
+    std::vector<uint32_t> between;
+    int a = g.parent[i];
+    for (; !g.kept[a]; a = g.parent[a]) between.push_back(uint32_t(a));
+    for (uint32_t b : between)
+      EXPECT_LE(SegmentDistance(g.vertices[b].p, g.vertices[a].p, g.vertices[i].p), tol + 1e-6) << b;
+    const int p = g.parent[i];
+    const bool essential = children[i].size() != 1 || g.vertices[i].cls == SemanticClass::kNode ||
+                           g.vertices[p].cls != g.vertices[i].cls;
+    shape_kept += g.vertices[i].cls == SemanticClass::kCane && !essential;
+  }
+  EXPECT_GE(shape_kept, 2) << "the bend is not followed";
 }
 
 TEST(VineGraph, EdgeDistanceBelowTheSpacingIsRefused) {
