@@ -185,6 +185,20 @@ class Builder {
     return out;
   }
 
+  // True when the organ leaves its parent, a branch of the root organ that
+  // starts at its end (the head), within head_fork_distance beyond the
+  // root's surface, and the parent starts that close to the root's end: it
+  // forks from the head too.
+  bool AtHead(const GraphOrgan& o) const {
+    if (o.parent < 0 || o.axis.empty()) return false;
+    const GraphOrgan& p = graph_.organs[o.parent];
+    if (p.parent < 0 || graph_.organs[p.parent].parent >= 0) return false;
+    const GraphOrgan& root = graph_.organs[p.parent];
+    const double head_radius = RadiusAt(root, root.axis.length());
+    const double head = head_radius + params_.head_fork_distance;
+    return (p.axis.points().front() - root.axis.points().back()).norm() <= head && o.attach_s <= head;
+  }
+
   bool IsStub(const Branch& br, SemanticClass cls, const GraphOrgan& parent) const {
     return br.chain.size() < 2 || (cls == parent.cls && Reach(br.chain.front(), parent) < params_.min_branch_length);
   }
@@ -254,6 +268,10 @@ class Builder {
     organ.wood_age = AgeOfClass(organ.cls);
     const std::vector<uint32_t> whole = SameRankTree(br.chain.front());
     Fit(br, whole, &organ);
+    if (AtHead(organ)) {
+      organ.parent = graph_.organs[parent].parent;
+      Fit(br, whole, &organ);
+    }
     if (organ.axis.empty()) return;
     // Its side branches of its class that stay at its surface.
     std::vector<uint32_t> own = br.chain;

@@ -14,6 +14,9 @@
 //    than the spacing form a ladder, and the tree combs it into short side
 //    branches), as is a branch of one vertex; branches of another class
 //    growing from it are the parent's children.
+//    At the head (the root organ's end) the branches leaving the head's
+//    first branch within head_fork_distance of the root's surface are the
+//    root's children (ours: they fork from the head).
 //  - Class: the majority of the branch's member points among trunk,
 //    cordon, arm, spur and cane (node points count as cane: nodes sit on
 //    canes). wood_age: cane 1, spur 2 (Vid2Cuts' two-year-old wood), arm,
@@ -73,6 +76,15 @@ struct VineOrganParams {
   // Ours: 2 cm; a ladder's side branch stays within the parent's surface,
   // a short renewal spur reaches farther.
   double min_branch_length = 0.02;
+  // A branch leaving a child of the root that starts at the root's end (the
+  // trunk's head; within this plus the root's radius of it) within this
+  // beyond the root's surface there forks from
+  // the head: its parent is the root. Ours: 3 cm. At the head (a knot of
+  // old wood) the two-year wood, arms and canes all leave the trunk, and the
+  // tree hangs all but one of them on the first centimetres of that one (on
+  // a rendered field_cane_pruned vine up to 5 cm along it, with a 2.5 cm
+  // trunk radius).
+  double head_fork_distance = 0.03;
   // Tube fit slices and cane thickness segments: the organ graph's values
   // (4 mm slices; the grapevine paper's 20 segments).
   double slice_length = 0.004;
@@ -100,6 +112,9 @@ struct VineOrganParams {
       "length over which directions are compared at a junction (m)", Range{0.001, 0.5});
     a("min_branch_length", min_branch_length,
       "a side branch of its parent's class reaching less than this beyond it is the parent's (m)",
+      Range{0.0, 0.5});
+    a("head_fork_distance", head_fork_distance,
+      "a branch leaving the head's first branch this close beyond the trunk forks from the head (m)",
       Range{0.0, 0.5});
     a("slice_length", slice_length, "tube fit slice length (m)", Range{0.001, 0.05});
     a("thickness_segments", thickness_segments, "segments of a cane's basal thickness", Range{1, 200});

@@ -1,5 +1,5 @@
 // The plant graph from the Vid2Cuts vine graph on a synthetic cane-pruned
-// vine: a trunk up to the head, two-year wood along x, canes rising from it
+// vine: a trunk up to the head, two-year wood along x both ways, canes rising from one
 // with count nodes (a swelling and a bud ball flagged as bud), a basal bud,
 // a dry cane and a broken one.
 #include "pipeline/vine_organs.h"
@@ -20,6 +20,8 @@ using testing::Scene;
 using testing::Tube;
 
 constexpr double kHeadZ = 0.65;
+constexpr double kSpurZ = kHeadZ + 0.03;  // where the two-year wood turns along x
+constexpr double kSpurEnd = 0.42;
 constexpr double kWoodRadius = 0.008;  // the two-year wood
 constexpr double kCaneRadius = 0.004;
 constexpr double kNodeS[] = {0.06, 0.12, 0.18, 0.24};
@@ -44,10 +46,15 @@ SyntheticVine MakeVine() {
   SyntheticVine v;
   Scene scene;
   scene.tubes.push_back(Tube{{{0, 0, 0.3}, {0, 0, kHeadZ}}, 0.02, SemanticClass::kTrunk});
-  scene.tubes.push_back(Tube{{{0, 0, kHeadZ}, {0.42, 0, kHeadZ}}, kWoodRadius, SemanticClass::kSpur});
+  // Two-year wood both ways, rising together from the head for 3 cm (their
+  // points one blob there, as at a real head).
+  scene.tubes.push_back(Tube{{{0, 0, kHeadZ}, {0, 0, kSpurZ}, {kSpurEnd, 0, kSpurZ}}, kWoodRadius,
+                             SemanticClass::kSpur});
+  scene.tubes.push_back(
+      Tube{{{0, 0, kHeadZ}, {0, 0, kSpurZ}, {-0.2, 0, kSpurZ + 0.03}}, kWoodRadius, SemanticClass::kSpur});
   // The broken cane: 25 cm leaning 30 deg, then 6 cm hanging from the break.
   {
-    const Vec3 base(v.cane_x[0], 0, kHeadZ), d(-0.5, 0, std::sqrt(0.75));
+    const Vec3 base(v.cane_x[0], 0, kSpurZ), d(-0.5, 0, std::sqrt(0.75));
     const Vec3 kink = base + 0.25 * d;
     const Vec3 hang = (0.35 * d - Vec3::UnitZ()).normalized();
     scene.tubes.push_back(Tube{{base, kink, kink + 0.06 * hang}, kCaneRadius, SemanticClass::kCane});
@@ -57,10 +64,10 @@ SyntheticVine MakeVine() {
   std::vector<Ball> buds;
   for (int c : {1, 2}) {
     const double x = v.cane_x[c];
-    scene.tubes.push_back(Tube{{{x, 0, kHeadZ}, {x, 0, kHeadZ + 0.3}}, kCaneRadius, SemanticClass::kCane});
+    scene.tubes.push_back(Tube{{{x, 0, kSpurZ}, {x, 0, kSpurZ + 0.3}}, kCaneRadius, SemanticClass::kCane});
     v.bud_dirs.emplace_back();
     for (size_t k = 0; k < std::size(kNodeS); ++k) {
-      const Vec3 centre(x, 0, kHeadZ + kNodeS[k]);
+      const Vec3 centre(x, 0, kSpurZ + kNodeS[k]);
       const Vec3 dir = (k + c) % 2 ? left : right;
       v.bud_dirs.back().push_back(dir);
       scene.balls.push_back(Ball{centre, 1.4 * kCaneRadius, SemanticClass::kNode});
@@ -68,12 +75,12 @@ SyntheticVine MakeVine() {
     }
   }
   // The basal bud of cane 1: a cane-class ball beside its base.
-  const Ball basal{Vec3(v.cane_x[1], 0, kHeadZ + kBasalS) + 0.005 * Vec3(0, -1, 0), 0.0025,
+  const Ball basal{Vec3(v.cane_x[1], 0, kSpurZ + kBasalS) + 0.005 * Vec3(0, -1, 0), 0.0025,
                    SemanticClass::kCane};
   buds.push_back(basal);
   scene.balls.insert(scene.balls.end(), buds.begin(), buds.end());
   scene.tubes.push_back(
-      Tube{{{v.cane_x[3], 0, kHeadZ}, {v.cane_x[3], 0, kHeadZ + 0.25}}, kCaneRadius, SemanticClass::kCane});
+      Tube{{{v.cane_x[3], 0, kSpurZ}, {v.cane_x[3], 0, kSpurZ + 0.25}}, kCaneRadius, SemanticClass::kCane});
   v.cloud = testing::SampleFacing(scene, kEye, 0.0015);
   for (const Ball& b : buds) Flag(&v.cloud, b.centre, b.radius, kSecondaryBud);
   for (SemanticPoint& p : v.cloud)
@@ -126,11 +133,16 @@ TEST(VineOrgans, TrunkTwoYearWoodAndCanes) {
   EXPECT_LT(trunk.axis.points().front().z(), 0.32);
   EXPECT_NEAR(trunk.axis.points().back().z(), kHeadZ, 0.03);
   EXPECT_EQ(Count(g, SemanticClass::kTrunk), 1);
-  EXPECT_EQ(Count(g, SemanticClass::kSpur), 1);
+  EXPECT_EQ(Count(g, SemanticClass::kSpur), 2);
   EXPECT_EQ(Count(g, SemanticClass::kCane), 4);
+  // Both two-year branches fork from the head, though the tree hangs one
+  // on the other (see WithoutTheHeadForkOneTwoYearBranchHangsOnTheOther).
   int spur = -1;
   for (const GraphOrgan& o : g.organs)
-    if (o.cls == SemanticClass::kSpur) spur = o.id;
+    if (o.cls == SemanticClass::kSpur) {
+      EXPECT_EQ(o.parent, 0) << "organ " << o.id << " at " << o.attach_s;
+      if (o.axis.points().back().x() > 0) spur = o.id;
+    }
   ASSERT_GE(spur, 0);
   EXPECT_EQ(g.organs[spur].parent, 0);
   EXPECT_EQ(g.organs[spur].wood_age, 2);
@@ -140,9 +152,24 @@ TEST(VineOrgans, TrunkTwoYearWoodAndCanes) {
     const GraphOrgan& cane = g.organs[r.cane_of[c]];
     EXPECT_EQ(cane.parent, spur) << "cane " << c;
     EXPECT_EQ(cane.wood_age, 1);
-    EXPECT_NEAR(cane.attach_s, r.vine.cane_x[c], 0.005) << "cane " << c;
+    EXPECT_NEAR(cane.attach_s, kSpurZ - kHeadZ + r.vine.cane_x[c], 0.005) << "cane " << c;
     EXPECT_NEAR(cane.diameter, 2 * kCaneRadius, 0.001) << "cane " << c;
   }
+}
+
+TEST(VineOrgans, WithoutTheHeadForkOneTwoYearBranchHangsOnTheOther) {
+  const Result& r = Build();
+  VineOrganParams params;
+  params.head_fork_distance = 0;
+  const PlantGraph g = VineGraphToPlantGraph(r.vine.cloud, r.graph, params, 0.15);
+  int on_trunk = 0, on_spur = 0;
+  for (const GraphOrgan& o : g.organs)
+    if (o.cls == SemanticClass::kSpur) {
+      on_trunk += o.parent == 0;
+      on_spur += o.parent >= 0 && g.organs[o.parent].cls == SemanticClass::kSpur;
+    }
+  EXPECT_EQ(on_trunk, 1);
+  EXPECT_EQ(on_spur, 1);
 }
 
 TEST(VineOrgans, NodesAlongTheCanesWithBudDirections) {
