@@ -1,5 +1,6 @@
 #include "eval/pipeline_command.h"
 
+#include <algorithm>
 #include <map>
 
 #include <chrono>
@@ -106,6 +107,20 @@ int RunPipelineCommand(const std::string& dataset, const std::vector<std::string
     use_csv += line;
   }
   WriteFileAtomic(staged.path() / "frame_use.csv", use_csv);
+  // Keyframe selection (Vid2Cuts), when it ran: what it saw in each frame.
+  if (!result.keyframe_scores.empty()) {
+    std::string csv = "frame,sector,foreground_share,trunk_px,sharpness,qualifies,keyframe\n";
+    for (size_t k = 0; k < result.keyframe_scores.size(); ++k) {
+      const pipeline::KeyframeScore& f = result.keyframe_scores[k];
+      const bool key =
+          std::find(result.keyframes.begin(), result.keyframes.end(), int(k)) != result.keyframes.end();
+      char line[128];
+      std::snprintf(line, sizeof line, "%zu,%d,%.4f,%d,%.2f,%d,%d\n", k, f.sector, f.foreground_share,
+                    f.trunk_px, f.sharpness, int(f.qualifies), int(key));
+      csv += line;
+    }
+    WriteFileAtomic(staged.path() / "keyframes.csv", csv);
+  }
   Json timings = Json::object();
   timings["schema"] = "prunebench.timings/1";
   timings["frames"] = stream.frames.size();

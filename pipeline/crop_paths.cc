@@ -10,11 +10,16 @@ using agronomy::RuleSet;
 
 // Organs, graph and cuts of a vine; the training form picks spur or cane rules.
 void RunGrapevine(const PipelineParams& params, const agronomy::PruningRules& rules, PipelineResult* r) {
-  {
-    ScopedStageTimer t(r->timings_s, "cluster");
-    r->instances = ClusterInstances(r->cloud, params.cluster);
-  }
-  {
+  if (params.graph.method == "vid2cuts") {
+    // The vine graph replaces clustering: its tree is cut into the organs.
+    ScopedStageTimer t(r->timings_s, "graph");
+    const VineGraph vine = BuildVineGraph(r->cloud, params.graph.vid2cuts.vine);
+    r->graph = VineGraphToPlantGraph(r->cloud, vine, params.graph.vid2cuts.organs, rules.thickness_span);
+  } else {
+    {
+      ScopedStageTimer t(r->timings_s, "cluster");
+      r->instances = ClusterInstances(r->cloud, params.cluster);
+    }
     ScopedStageTimer t(r->timings_s, "graph");
     r->graph = params.graph.method == "vinum"
                    ? BuildVinumGraph(r->instances, params.graph.vinum)

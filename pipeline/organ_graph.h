@@ -9,14 +9,32 @@
 #include "core/config.h"
 #include "pipeline/clustering.h"
 #include "pipeline/crossings.h"
+#include "pipeline/vine_graph.h"
+#include "pipeline/vine_organs.h"
 #include "pipeline/vinum_graph.h"
 #include "plants/agronomy/plant_graph.h"
 
 namespace pb::pipeline {
 
+// The Vid2Cuts vine graph (graph.vid2cuts.*) and the organs read off it
+// (graph.vid2cuts.organs.*).
+struct Vid2CutsGraphParams {
+  VineGraphParams vine;
+  VineOrganParams organs;
+
+  template <class A>
+  void Visit(A& a) {
+    vine.Visit(a);
+    a("organs", organs, "organs, nodes and buds read off the vine graph");
+  }
+  void Validate() const { vine.Validate(); }
+};
+
 struct GraphParams {
   // prunebench: ours (below); vinum: the grapevine paper's (vinum_graph.h,
-  // its keys under `vinum`).
+  // its keys under `vinum`); vid2cuts: the gentle-pruning paper's vine graph
+  // (vine_graph.h, its keys under `vid2cuts`), built from the labelled cloud
+  // without clustering.
   std::string method = "prunebench";
   double attach_distance = 0.003;  // m; a child point this close to a parent point counts
   // Share of the child's points that must be that close. A cane touches its
@@ -29,11 +47,13 @@ struct GraphParams {
   double node_merge_distance = 0.01;  // m; nodes closer than this along a cane are one node
   CrossingParams crossing;            // canes crossing or touching within one instance
   VinumGraphParams vinum;
+  Vid2CutsGraphParams vid2cuts;
 
   template <class A>
   void Visit(A& a) {
-    a("method", method, "organ graph: prunebench (ours) or vinum (the grapevine paper's table 3)",
-      Choices{"prunebench", "vinum"});
+    a("method", method,
+      "organ graph: prunebench (ours), vinum (the grapevine paper's table 3) or vid2cuts (its vine graph)",
+      Choices{"prunebench", "vinum", "vid2cuts"});
     a("attach_distance", attach_distance, "child-to-parent point distance that counts as touching (m)",
       Range{0.0002, 0.05});
     a("attach_min_share", attach_min_share, "share of child points near the parent to attach",
@@ -47,6 +67,7 @@ struct GraphParams {
       "nodes of one cane closer than this along it (m) are one node", Range{0.0, 0.1});
     a("crossing", crossing, "canes crossing or touching within one instance");
     a("vinum", vinum, "vinum: the grapevine paper's graph and thickness");
+    a("vid2cuts", vid2cuts, "vid2cuts: the gentle-pruning paper's vine graph");
   }
 };
 

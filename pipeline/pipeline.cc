@@ -41,7 +41,7 @@ bool FilterDepthFor(const SensorStream& stream, const PipelineParams& params) {
 }  // namespace
 
 const std::vector<std::string>& PipelinePresetNames() {
-  static const std::vector<std::string> names = {"prunebench", "vinum", "pepper_lowest"};
+  static const std::vector<std::string> names = {"prunebench", "vinum", "pepper_lowest", "vid2cuts"};
   return names;
 }
 
@@ -84,6 +84,26 @@ PipelineParams PipelineParams::FromPreset(const std::string& name) {
     // The paper filters no depth (its only depth limit is max_depth 1.5 m,
     // our default); its clouds are shown at 1 mm, the fusion default.
     p.backproject.depth_filter = "off";
+    return p;
+  }
+  if (name == "vid2cuts") {
+    p.crop = "grapevine";
+    p.training = "cane_pruned";  // gentle pruning of cane-pruned vines
+    // Structure from motion places the paper's keyframes; ours is the pose
+    // graph (ICP against the last kept frame, loop closures, Ceres), which
+    // refines the handheld camera's tracked poses the same way from the
+    // images' own content.
+    p.registration.method = "pose_graph";
+    // Sec. IV-A: 4 sectors, >= 30 % foreground and some stem, the sharpest.
+    // The paper keeps min_n..max_n frames per sector by a variance threshold
+    // it does not give; 3 keeps about half the frames of a 2 fps zigzag (6-7
+    // per sector, one sweep each), enough views that every cane is seen.
+    p.frames = "keyframes";
+    p.keyframes.frames_per_sector = 3;
+    // Sec. IV-C2: each point the most common class over the keyframes in
+    // which it is visible.
+    p.labels = "multiview";
+    p.graph.method = "vid2cuts";
     return p;
   }
   std::string list;
@@ -145,6 +165,23 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
     registration = RegisterFrames(stream, registration_cloud_of, params.registration);
   }
 
+  // Vid2Cuts' keyframes: the frames it builds its model from and votes
+  // labels over. Only frames registration placed can be either.
+  const bool want_keyframes = params.frames == "keyframes" || params.labels == "multiview";
+  if (want_keyframes) {
+    ScopedStageTimer t(result.timings_s, "keyframes");
+    KeyframeSelection selection = SelectKeyframes(stream, params.keyframes);
+    for (int k : selection.keyframes)
+      if (registration.use[size_t(k)] == FrameUse::kUsed) result.keyframes.push_back(k);
+    result.keyframe_scores = std::move(selection.frames);
+    if (params.frames == "keyframes") {
+      std::vector<bool> key(stream.frames.size(), false);
+      for (int k : result.keyframes) key[size_t(k)] = true;
+      for (size_t k = 0; k < key.size(); ++k)
+        if (!key[k] && registration.use[k] == FrameUse::kUsed) registration.use[k] = FrameUse::kNotKeyframe;
+    }
+  }
+
   // The pepper paper's stack also fuses each frame's 2D pruning regions, on
   // their own grid, from the depth the frame's cloud was made of.
   const bool regions = params.pepper.method == "lowest_region";
@@ -178,6 +215,11 @@ PipelineResult RunPipeline(const SensorStream& stream, const PipelineParams& par
     ScopedStageTimer t(result.timings_s, "fusion");
     result.cloud = fusion.Cloud();
     if (regions) result.region_cloud = region_fusion.Cloud();
+  }
+  if (params.labels == "multiview") {
+    ScopedStageTimer t(result.timings_s, "labels");
+    result.cloud =
+        VoteMultiviewLabels(result.cloud, stream, result.keyframes, registration.X_WC, params.multiview).cloud;
   }
   result.poses = std::move(registration.X_WC);
   result.frame_use = std::move(registration.use);

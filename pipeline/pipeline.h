@@ -4,7 +4,13 @@
 // Stages, each timed under its name in PipelineResult::timings_s:
 //   backproject   each frame's labelled depth into its camera frame
 //   registration  reported poses -> the poses frames are placed with
-//   fusion        max-probability voxel fusion of the placed clouds
+//   keyframes     (frames keyframes, or labels multiview) Vid2Cuts'
+//                 keyframes: per sector of the scan the sharpest informative
+//                 frames (keyframes.h)
+//   fusion        max-probability voxel fusion of the placed clouds (all
+//                 frames registration kept, or only its keyframes)
+//   labels        (labels multiview) each fused point's class voted over
+//                 the keyframes that see it (multiview_labels.h)
 //   regions_2d    pepper.method lowest_region: each fused frame's 2D
 //                 pruning regions, back-projected and fused on their own
 //   then the crop path chosen from the table in crop_paths.h (grapevine:
@@ -21,7 +27,9 @@
 #include "core/stage_timer.h"
 #include "pipeline/backproject.h"
 #include "pipeline/clustering.h"
+#include "pipeline/keyframes.h"
 #include "pipeline/lowest_region.h"
+#include "pipeline/multiview_labels.h"
 #include "pipeline/organ_graph.h"
 #include "pipeline/petioles.h"
 #include "pipeline/registration.h"
@@ -38,6 +46,7 @@ std::vector<std::string> CropChoices();
 //                 circle-fit basal thickness, 3D petiole attachment)
 //  vinum          the grapevine paper's (grapevine-winter-pruning-2d-3d)
 //  pepper_lowest  the pepper paper's (pepper-pruning-points-3d)
+//  vid2cuts       the gentle-pruning paper's (vid2cuts-grapevine-ar)
 const std::vector<std::string>& PipelinePresetNames();
 
 struct PipelineParams {
@@ -54,9 +63,18 @@ struct PipelineParams {
   // auto: cordon points at least this share of the vine's wood and node
   // points make a spur-pruned cordon; a cane-pruned head has no cordon.
   double training_cordon_share = 0.02;
+  // Which frames are fused: all (those registration kept), or keyframes
+  // (Vid2Cuts builds its 3D model from its keyframes only).
+  std::string frames = "all";
+  // How a fused point gets its class: max_probability (the observation
+  // fusion keeps, voxel_fusion.h) or multiview (the most common class over
+  // the keyframes in which it is visible, multiview_labels.h).
+  std::string labels = "max_probability";
   BackprojectParams backproject;
   RegistrationParams registration;
   FusionParams fusion;
+  KeyframeParams keyframes;
+  MultiviewLabelParams multiview;
   ClusterParams cluster;
   GraphParams graph;
   PepperPathParams pepper;
@@ -81,9 +99,17 @@ struct PipelineParams {
     a("training_cordon_share", training_cordon_share,
       "training auto: least share of cordon points among the vine's wood and node points for spur_cordon",
       Range{0.0, 1.0});
+    a("frames", frames, "frames fused: all (those registration kept) or keyframes (Vid2Cuts)",
+      Choices{"all", "keyframes"});
+    a("labels", labels,
+      "class of a fused point: max_probability (fusion's observation) or multiview (most common over the "
+      "keyframes that see it)",
+      Choices{"max_probability", "multiview"});
     a("backproject", backproject, "depth back-projection");
     a("registration", registration, "pose registration of the frames");
     a("fusion", fusion, "max-probability voxel fusion");
+    a("keyframes", keyframes, "keyframe selection (frames keyframes or labels multiview)");
+    a("multiview", multiview, "multi-view labels (labels multiview)");
     a("cluster", cluster, "organ instance clustering");
     a("graph", graph, "grapevine organ graph and thickness");
     a("pepper", pepper, "sweet-pepper stems, petioles and fruits");
@@ -100,6 +126,8 @@ struct PipelineResult {
   agronomy::PlantGraph graph;
   std::vector<Pose> poses;         // the poses the pipeline used, per frame
   std::vector<FrameUse> frame_use;  // per frame: fused, or why not
+  std::vector<int> keyframes;       // frames keyframe selection kept (empty when it did not run)
+  std::vector<KeyframeScore> keyframe_scores;  // per frame, what the selection saw (empty when it did not run)
   StageTimes timings_s;             // per stage, wall time
   // pepper.method lowest_region: the fused pruning-region points and, per
   // frame (empty for frames not fused), its 2D pruning points.

@@ -28,6 +28,7 @@ std::string_view FrameUseName(FrameUse u) {
     case FrameUse::kNoDepth: return "no_depth";
     case FrameUse::kNotMatched: return "not_matched";
     case FrameUse::kDiscarded: return "discarded";
+    case FrameUse::kNotKeyframe: return "not_keyframe";
   }
   return "?";
 }

@@ -111,8 +111,9 @@ enum class FrameUse {
   kNoDepth,     // nothing to back-project
   kNotMatched,  // registration found no alignment (not fused)
   kDiscarded,   // the alignment was rejected (not fused)
+  kNotKeyframe, // registered, but only keyframes are fused (pipeline.frames keyframes)
 };
-std::string_view FrameUseName(FrameUse u);  // "used", "no_depth", "not_matched", "discarded"
+std::string_view FrameUseName(FrameUse u);  // "used", "no_depth", "not_matched", "discarded", "not_keyframe"
 
 struct Registration {
   std::vector<Pose> X_WC;     // per frame, the pose the pipeline uses

@@ -1,11 +1,12 @@
 // The whole pipeline per frame on a rendered scan, for the registration
 // budget (issue 11: at most 25 ms per frame amortised with pose_graph on)
-// and the cost of each stack (issue 13). Two scans, each rendered once:
+// and the cost of each stack (issues 13, 14). Scans, each rendered once:
 //  - pepper: episode 0 of scenes/experiments/pepper_lab.yaml with the
 //    handheld_slam pose preset (a 640x480 L515-like view, reported poses
 //    drifting as SLAM's do);
 //  - vine: episode 0 of scenes/experiments/default.yaml (ideal sensors, six
-//    region_arc views per pruning region).
+//    region_arc views per pruning region);
+//  - cane: episode 0 of scenes/experiments/vid2cuts.yaml (below).
 // Each benchmark runs RunPipeline on one with one registration method, or
 // with a whole preset's stack. Counters: seconds per frame, the camera
 // position RMSE in the world frame the method leaves (pose_ate_mm), the
@@ -98,6 +99,21 @@ void BM_VinePresetPerFrame(benchmark::State& state, const std::string& preset) {
 BENCHMARK_CAPTURE(BM_VinePresetPerFrame, prunebench, std::string("prunebench"))
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_VinePresetPerFrame, vinum, std::string("vinum"))->Unit(benchmark::kMillisecond);
+
+// The Vid2Cuts stack on its own experiment's scan (scenes/experiments/
+// vid2cuts.yaml episode 0: a field_cane_pruned vine, the zigzag at 2 fps,
+// D435, the DDRNet-level network, handheld SLAM poses): per frame of the
+// scan and per vine (one run is one vine), with its stages per frame.
+const Scan& CaneScan() {
+  static const Scan scan = RenderScan(PB_SOURCE_DIR "/scenes/experiments/vid2cuts.yaml", {});
+  return scan;
+}
+void BM_Vid2CutsPerFrame(benchmark::State& state) {
+  RunPerFrame(state, CaneScan(), CaneScan().config.pipeline);
+  state.counters["s_per_vine"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Vid2CutsPerFrame)->Unit(benchmark::kMillisecond);
 
 // VINUM's clustering (HDBSCAN per organ class, the nodes of each cane on
 // their own) of the vine scan's fused cloud, at min points 10 / 50 / 100.
