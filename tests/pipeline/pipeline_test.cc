@@ -207,6 +207,58 @@ TEST(PipelinePreset, FillsTheStackAndSingleKeysOverrideIt) {
   const PipelineParams again = ReadPipeline(ToYaml(mixed));
   EXPECT_EQ(ToYaml(again), ToYaml(mixed));
   EXPECT_EQ(ReadPipeline("preset: pepper_lowest").crop, "pepper");
+  const PipelineParams v2c = ReadPipeline("preset: vid2cuts\nkeyframes: {min_foreground_share: 0.05}");
+  EXPECT_EQ(v2c.graph.method, "vid2cuts");
+  EXPECT_EQ(v2c.frames, "keyframes");
+  EXPECT_EQ(v2c.labels, "multiview");
+  EXPECT_EQ(v2c.training, "cane_pruned");
+  EXPECT_EQ(v2c.keyframes.sectors, 4);
+  EXPECT_DOUBLE_EQ(v2c.keyframes.min_foreground_share, 0.05);
+  EXPECT_EQ(ToYaml(ReadPipeline(ToYaml(v2c))), ToYaml(v2c));
+}
+
+// Keyframes decide what is fused: a stream whose frames differ only in
+// sharpness (a stripe texture, flat for the blurred ones) fuses the
+// sharpest frame of each sector and marks the rest not_keyframe; with
+// labels multiview the classes are voted over those keyframes.
+TEST(RunPipeline, OnlyKeyframesAreFusedAndLabelsAreVotedOverThem) {
+  const testing::SpurRegion truth = testing::MakeSpurRegion({0.0080, 0.0064});
+  SensorStream stream = RenderRegion(truth.scene);
+  // Sharpness: frames 0-2 are sector 0, 3-5 sector 1; 1 and 5 have the
+  // finest stripes, 0 and 3 none at all.
+  const int period[6] = {0, 2, 8, 0, 6, 3};
+  for (size_t k = 0; k < stream.frames.size(); ++k) {
+    RgbImage rgb(stream.camera.width, stream.camera.height, Rgb8{90, 90, 90});
+    if (period[k] > 0)
+      for (int v = 0; v < rgb.height; ++v)
+        for (int u = 0; u < rgb.width; ++u)
+          if ((u / period[k]) % 2) rgb.at(u, v) = Rgb8{200, 200, 200};
+    stream.frames[k].rgb = std::move(rgb);
+  }
+  PipelineParams params;
+  params.frames = "keyframes";
+  params.keyframes.sectors = 2;
+  params.keyframes.min_foreground_share = 0.0;
+  params.keyframes.min_trunk_px = 0;  // the region has no trunk
+  const PipelineResult result = RunPipeline(stream, params, {});
+  EXPECT_EQ(result.keyframes, (std::vector<int>{1, 5}));
+  ASSERT_EQ(result.frame_use.size(), 6u);
+  for (int k = 0; k < 6; ++k)
+    EXPECT_EQ(result.frame_use[size_t(k)], k == 1 || k == 5 ? FrameUse::kUsed : FrameUse::kNotKeyframe) << k;
+  VoxelFusion only(params.fusion);
+  for (int k : {1, 5}) only.Add(BackprojectFrame(stream.frames[size_t(k)], stream.camera, params.backproject));
+  EXPECT_EQ(result.cloud.size(), only.Cloud().size());
+  EXPECT_EQ(result.keyframe_scores.size(), 6u);
+  EXPECT_FALSE(result.timings_s.count("labels"));
+
+  params.labels = "multiview";
+  const PipelineResult voted = RunPipeline(stream, params, {});
+  EXPECT_TRUE(voted.timings_s.count("labels"));
+  ASSERT_EQ(voted.cloud.size(), result.cloud.size());
+  // Perfect labels: the vote keeps nearly every class.
+  size_t same = 0;
+  for (size_t i = 0; i < voted.cloud.size(); ++i) same += voted.cloud[i].cls == result.cloud[i].cls;
+  EXPECT_GT(double(same), 0.99 * double(voted.cloud.size()));
 }
 
 TEST(PipelinePreset, AnUnknownNameIsRefusedWithTheValidOnes) {
@@ -218,7 +270,7 @@ TEST(PipelinePreset, AnUnknownNameIsRefusedWithTheValidOnes) {
     EXPECT_NE(m.find("test.yaml:1"), std::string::npos) << m;
     EXPECT_NE(m.find("pipeline.preset"), std::string::npos) << m;
     EXPECT_NE(m.find("vinnum"), std::string::npos) << m;
-    EXPECT_NE(m.find("prunebench, vinum, pepper_lowest"), std::string::npos) << m;
+    EXPECT_NE(m.find("prunebench, vinum, pepper_lowest, vid2cuts"), std::string::npos) << m;
   }
 }
 
