@@ -4,11 +4,10 @@
 # segmentation as good as its DDRNet (table 2 IoU: one-year wood 0.48,
 # two-year 0.45, stem 0.61, nodes 0.23, wire 0.39).
 # Plants: field spur-pruned cordons (`field_spur_cordon`), not Vid2Cuts'
-# cane-pruned vines: the prunebench stack's cane path (our organ graph with
-# the gentle-pruning rules) is a stand-in that finds few gentle-pruning cuts
-# even with ideal sensors, so on cane-pruned vines this experiment would
-# measure that stand-in instead of the segmentation. The Vid2Cuts stack
-# (its own vine graph) is a later issue.
+# cane-pruned vines: this experiment measures what the paper's recording
+# and network cost the prunebench stack on the vines it prunes well. The
+# paper's own stack on its own vines (cane-pruned, gentle pruning, graded
+# cuts) is `vid2cuts.yaml`.
 # Camera: a RealSense D435. Vid2Cuts filmed with a handheld camera and took
 # depth from multi-view stereo; the zigzag covers the whole vine from about
 # half a metre, where the D435's 50 mm baseline gives about 1 mm depth noise
