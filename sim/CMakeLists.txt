@@ -14,6 +14,8 @@ target_link_libraries(prunebench_sim PRIVATE mujoco::mujoco OSMesa)
 # Sensor error models: depth, segmentation output, reported poses.
 target_sources(prunebench_sim PRIVATE
   depth_noise.cc segmentation_noise.cc pose_noise.cc scene_renderer.cc sensor_model.cc)
+# The true secondary labels (wounds, dry wood, buds) the segmentation model starts from.
+target_sources(prunebench_sim PRIVATE secondary_labels.cc)
 # Datasets on disk (DESIGN.md section 4).
 target_sources(prunebench_sim PRIVATE dataset_io.cc)
 # Robot arms and cut reachability (issue 12): MJCF strings (arm_model), MuJoCo

@@ -229,6 +229,7 @@ Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant,
   Scene scene;
   AddPlant(plant, true, &scene);
   for (const auto& n : neighbours) AddPlant(n, false, &scene);
+  scene.secondary = MakeSecondaryTruth(plant);
 
   const Eigen::Vector2d centre = FootprintCentre(plant);
   if (params.trellis && plant.trellis) {

@@ -8,6 +8,7 @@
 #include "core/config.h"
 #include "core/geometry.h"
 #include "plants/plant_model.h"
+#include "sim/secondary_labels.h"
 
 namespace pb::sim {
 
@@ -36,6 +37,9 @@ struct Scene {
   std::vector<Tube> tubes;
   std::vector<Sphere> spheres;
   std::vector<Mesh> meshes;
+  // The target's true secondary labels by instance id (wounds, dry wood,
+  // buds); empty for a scene without a target plant.
+  SecondaryTruth secondary;
 };
 
 struct SceneParams {
@@ -79,7 +83,8 @@ std::vector<Vec3> NeighbourOffsets(const SceneParams& params, const plants::Plan
 // node). The target's primitives carry instance organ id + 1, the
 // neighbours' 0. The trellis of the target runs along the whole row (and the
 // neighbour rows): its wires, posts between vines, a pot per potted vine.
-// The ground is centred on the target's footprint.
+// The ground is centred on the target's footprint. Scene::secondary is the
+// target's MakeSecondaryTruth.
 Scene AssembleScene(const SceneParams& params, const plants::PlantModel& plant,
                     const Neighbours& neighbours = {});
 

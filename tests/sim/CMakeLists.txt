@@ -8,6 +8,8 @@ pb_add_test(sim_parity_test
 pb_add_test(sim_noise_test
   SOURCES camera_presets_test.cc depth_noise_test.cc segmentation_noise_test.cc pose_noise_test.cc
   LIBS prunebench::sim prunebench::plants)
+# True secondary labels (wounds, dry wood, buds) of rendered views.
+pb_add_test(secondary_labels_test SOURCES secondary_labels_test.cc LIBS prunebench::sim prunebench::plants)
 # Datasets on disk, read back by OpenCV directly (a second, independent path).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc features2d calib3d)
 pb_add_test(dataset_io_test
