@@ -18,6 +18,9 @@ struct SensorFrame {
   DepthImage depth;
   LabelImage segmentation;   // predicted class ids
   ConfidenceImage confidence;  // predicted class probability * 255
+  // Predicted secondary labels (SecondaryFlag bits, core/classes.h: wound,
+  // dry, bud), 0 = none; empty when the source has no secondary output.
+  LabelImage secondary;
 };
 
 struct SensorStream {

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/classes.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/image_io.h"
@@ -47,6 +48,18 @@ void CheckSize(const Image<T>& image, const CameraIntrinsics& camera, const fs::
   throw InputError(file.string() + ": image is " + std::to_string(image.width) + "x" +
                    std::to_string(image.height) + " but " + camera_file.string() + " says " +
                    std::to_string(camera.width) + "x" + std::to_string(camera.height));
+}
+
+// Only the SecondaryFlag bits may be set.
+void CheckSecondaryBits(const LabelImage& image, const fs::path& file) {
+  constexpr uint8_t kKnown = kSecondaryWound | kSecondaryDry | kSecondaryBud;
+  for (size_t i = 0; i < image.data.size(); ++i) {
+    if (!(image.data[i] & ~kKnown)) continue;
+    const size_t u = i % size_t(image.width), v = i / size_t(image.width);
+    throw InputError(file.string() + ": pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                     ") has secondary value " + std::to_string(image.data[i]) +
+                     "; only the bits 1 (wound), 2 (dry) and 4 (bud) are defined");
+  }
 }
 
 }  // namespace
@@ -93,6 +106,7 @@ SensorStream ReadSensorStream(const fs::path& dir) {
   const std::vector<StampedPath> rgb = ReadTumList(rgb_list);
   const std::vector<StampedPose> poses = ReadTumPoses(odometry);
   const bool has_confidence = fs::is_directory(dir / "confidence", ec);
+  const bool has_secondary = fs::is_directory(dir / "secondary", ec);
 
   stream.frames.reserve(depth.size());
   for (const StampedPath& d : depth) {
@@ -118,6 +132,12 @@ SensorStream ReadSensorStream(const fs::path& dir) {
       const fs::path conf_file = dir / "confidence" / name;
       frame.confidence = ReadPngGray8(conf_file);
       CheckSize(frame.confidence, stream.camera, conf_file, camera_file);
+    }
+    if (has_secondary) {
+      const fs::path secondary_file = dir / "secondary" / name;
+      frame.secondary = ReadPngGray8(secondary_file);
+      CheckSize(frame.secondary, stream.camera, secondary_file, camera_file);
+      CheckSecondaryBits(frame.secondary, secondary_file);
     }
     stream.frames.push_back(std::move(frame));
   }

@@ -59,7 +59,8 @@ Json CameraJson(const CameraIntrinsics& camera, const CameraInfo& info) {
 DatasetWriter::DatasetWriter(const std::filesystem::path& dir, const CameraIntrinsics& camera,
                              const CameraInfo& info)
     : dir_(dir), camera_(camera), info_(info) {
-  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "semantic", "instance", "truth"})
+  for (const char* sub :
+       {"rgb", "depth", "segmentation", "confidence", "secondary", "semantic", "instance", "truth"})
     MakeDir(dir_ / sub);
 }
 
@@ -83,6 +84,13 @@ void DatasetWriter::Add(const SensorFrame& f, const Pose& X_WC_true, const Label
     CheckSize(f.confidence, camera_, "confidence", k);
     WritePng(dir_ / "confidence" / name, f.confidence);
   }
+  // Likewise a frame without a secondary image means "none predicted".
+  if (f.secondary.empty()) {
+    WritePng(dir_ / "secondary" / name, LabelImage(camera_.width, camera_.height, 0));
+  } else {
+    CheckSize(f.secondary, camera_, "secondary", k);
+    WritePng(dir_ / "secondary" / name, f.secondary);
+  }
   WritePng(dir_ / "semantic" / name, semantic);
   WritePng(dir_ / "instance" / name, instance);
   rgb_list_.push_back({f.timestamp, "rgb/" + name});
@@ -95,7 +103,7 @@ void DatasetWriter::Finish(const plants::PlantModel& target, const Neighbours& n
   WriteTumList(dir_ / "rgb.txt", rgb_list_, "color images\nprunebench dataset");
   WriteTumList(dir_ / "depth.txt", depth_list_,
                "depth maps (16-bit, metres * 5000, 0 = no data); segmentation/, confidence/,\n"
-               "semantic/ and instance/ hold images of the same names\nprunebench dataset");
+               "secondary/, semantic/ and instance/ hold images of the same names\nprunebench dataset");
   WriteTumPoses(dir_ / "groundtruth.txt", truth_poses_,
                 "true camera poses X_WC (camera to world, optical frame)\nprunebench dataset");
   WriteTumPoses(dir_ / "odometry.txt", reported_poses_,

@@ -5,6 +5,8 @@
 //   depth/NNNNNN.png         16-bit, metres * 5000, 0 = no data
 //   segmentation/NNNNNN.png  8-bit predicted class
 //   confidence/NNNNNN.png    8-bit predicted class probability * 255
+//   secondary/NNNNNN.png     8-bit predicted secondary labels, SecondaryFlag
+//                            bits (1 wound, 2 dry, 4 bud), 0 = none
 //   semantic/NNNNNN.png      8-bit true class            (eval only)
 //   instance/NNNNNN.png      16-bit true organ id + 1    (eval only)
 //   rgb.txt, depth.txt       TUM lists "timestamp path"
@@ -13,7 +15,7 @@
 //   camera.json              intrinsics, depth scale and range, preset, depth model
 //   truth/plant.json         the target plant; truth/neighbour_K.json the others
 //
-// Segmentation, confidence, semantic and instance images share the depth
+// Segmentation, confidence, secondary, semantic and instance images share the depth
 // image's file name, so one list (depth.txt) indexes them all. The reader
 // is pipeline/dataset_reader.h; it opens only what a robot would record.
 #pragma once

@@ -150,6 +150,37 @@ TEST_F(DatasetReader, WithoutAConfidenceFolderEveryLabelIsCertain) {
   EXPECT_TRUE(s.frames[0].confidence.empty());
 }
 
+TEST_F(DatasetReader, ReadsTheSecondaryLabelsWhenThereAreAny) {
+  // Without a secondary/ folder (older datasets): empty images.
+  for (const SensorFrame& f : ReadSensorStream(dir_).frames) EXPECT_TRUE(f.secondary.empty());
+  fs::create_directories(dir_ / "secondary");
+  std::vector<LabelImage> written;
+  for (int k = 0; k < kFrames; ++k) {
+    LabelImage s(kW, kH);
+    for (int v = 0; v < kH; ++v)
+      for (int u = 0; u < kW; ++u) s.at(u, v) = uint8_t((u * 3 + v + k) % 8);  // every flag combination
+    WritePng(dir_ / "secondary" / Name(k), s);
+    written.push_back(s);
+  }
+  const SensorStream s = ReadSensorStream(dir_);
+  ASSERT_EQ(s.frames.size(), size_t(kFrames));
+  for (int k = 0; k < kFrames; ++k) {
+    EXPECT_EQ(s.frames[size_t(k)].secondary.width, kW);
+    EXPECT_EQ(s.frames[size_t(k)].secondary.data, written[size_t(k)].data);
+  }
+  // A folder, then every frame needs its image, of the camera's size and
+  // with SecondaryFlag bits only.
+  WritePng(dir_ / "secondary" / Name(1), LabelImage(kW, kH + 1, 0));
+  ExpectInputError([&] { ReadSensorStream(dir_); },
+                   {Path("secondary/" + Name(1)), "image is 8x7", Path("camera.json"), "says 8x6"});
+  LabelImage bad(kW, kH, 4);
+  bad.at(5, 2) = 6 | 16;
+  WritePng(dir_ / "secondary" / Name(1), bad);
+  ExpectInputError([&] { ReadSensorStream(dir_); }, {Path("secondary/" + Name(1)), "(5, 2)", "value 22"});
+  fs::remove(dir_ / "secondary" / Name(1));
+  ExpectInputError([&] { ReadSensorStream(dir_); }, {Path("secondary/" + Name(1)), "file not found"});
+}
+
 TEST_F(DatasetReader, NeverOpensTheGroundTruth) {
   // Truth files that would fail to parse are simply not read.
   WriteText("groundtruth.txt", "garbage\n");
