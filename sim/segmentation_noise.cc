@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <sstream>
 
@@ -295,6 +296,11 @@ const std::vector<std::string>& SegmentationPresetNames() {
   return names;
 }
 
+const std::vector<std::string>& SecondaryClassNames() {
+  static const std::vector<std::string> names = {"wound", "dry", "bud"};
+  return names;
+}
+
 SegmentationParams SegmentationParams::FromPreset(const std::string& name) {
   SegmentationParams p;
   p.preset = name;
@@ -302,7 +308,15 @@ SegmentationParams SegmentationParams::FromPreset(const std::string& name) {
   p.classes.clear();
   p.recall.clear();
   p.false_positive_ratio.clear();
+  // Networks trained without the secondary mask predict none of it.
+  p.secondary_classes.clear();
+  p.secondary_recall.clear();
   if (name == "vid2cuts_ddrnet") {
+    // Vid2Cuts table 3 (DDRNet, secondary mask): recall of cut wounds 0.17,
+    // dry 0.09, buds 0.03. Its precision (0.44-0.54) is not modelled: this
+    // model makes no secondary false positives (segmentation_noise.h).
+    p.secondary_classes = {"wound", "dry", "bud"};
+    p.secondary_recall = {0.17, 0.09, 0.03};
     // Vid2Cuts table 2 (DDRNet): one-year 0.48, two-year 0.45, stem 0.61,
     // nodes 0.23, wire 0.39, mapped onto our classes (classes.h). The paper
     // gives no precision/recall split: misses and false positives equal.
@@ -376,6 +390,27 @@ void SegmentationParams::Validate() const {
       throw InputError(os.str());
     }
   }
+  if (secondary_recall.size() != secondary_classes.size()) {
+    std::ostringstream os;
+    os << "secondary_recall (" << secondary_recall.size()
+       << " values) must have one value per secondary class (" << secondary_classes.size() << ")";
+    throw InputError(os.str());
+  }
+  for (size_t i = 0; i < secondary_classes.size(); ++i) {
+    const std::string& name = secondary_classes[i];
+    const auto& names = SecondaryClassNames();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw InputError("secondary_classes: '" + name + "' is not a secondary class; valid: " + Join(names));
+    if (std::count(secondary_classes.begin(), secondary_classes.end(), name) > 1)
+      throw InputError("secondary_classes: '" + name + "' is listed twice");
+    const double r = secondary_recall[i];
+    if (!(r >= 0.0 && r <= 1.0) || (1 - r) * error_scale > 1 + 1e-9) {
+      std::ostringstream os;
+      os << "secondary_recall of '" << name << "' (" << r << ", error_scale " << error_scale
+         << ") must lie in [0, 1]";
+      throw InputError(os.str());
+    }
+  }
   std::vector<double> routed(classes.size(), 0.0);
   for (const std::string& entry : confusion) {
     const ParsedRoute r = ParseRoute(entry);
@@ -420,6 +455,12 @@ SegmentationErrorModel::SegmentationErrorModel(const SegmentationParams& params,
   }
   perfect_ = perfect_ && routes_.empty();
   routed_.resize(routes_.size());
+  const auto& names = SecondaryClassNames();
+  for (size_t k = 0; k < params_.secondary_classes.size(); ++k) {
+    const size_t bit = size_t(std::find(names.begin(), names.end(), params_.secondary_classes[k]) - names.begin());
+    secondary_flag_.push_back(uint8_t(1u << bit));
+    secondary_recall_.push_back(std::clamp(1 - s * (1 - params_.secondary_recall[k]), 0.0, 1.0));
+  }
   organ_pixels_.assign(size_t(1) << 16, 0);
 }
 
@@ -633,6 +674,82 @@ void SegmentationErrorModel::Apply(const RenderedFrame& truth, const CameraIntri
   DistanceToBoundary(pred_index_, w, h, false);
   WriteConfidence(px, params_, num_, rng, conf.data.data());
   std::copy(pred_.begin(), pred_.end(), seg.data.begin());
+}
+
+void SegmentationErrorModel::ApplySecondary(const RenderedFrame& truth, const LabelImage& true_secondary,
+                                            const LabelImage& segmentation, const CameraIntrinsics& camera,
+                                            const Pose& X_WC, Rng& rng, LabelImage* secondary) {
+  const int w = camera.width, h = camera.height;
+  const size_t n = size_t(w) * h;
+  PB_CHECK(secondary != nullptr, "no output image");
+  PB_CHECK(truth.depth.data.size() == n && truth.instance.data.size() == n &&
+               true_secondary.width == w && true_secondary.height == h && segmentation.width == w &&
+               segmentation.height == h,
+           "rendered frame, true secondary or segmentation does not match the camera");
+  secondary->Assign(w, h, 0);
+  Resize(n);
+  // The frame's share kept per class, drawn whatever the frame shows so the
+  // stream stays aligned over frames. The jitter scales the smaller of the
+  // kept and the missed share: recall 1 stays exact, recall 0.03 unbiased.
+  std::vector<double> share(secondary_flag_.size());
+  for (size_t k = 0; k < share.size(); ++k) {
+    const double r = secondary_recall_[k];
+    const double j = std::max(0.0, rng.Normal(1.0, params_.frame_jitter));
+    share[k] = r < 0.5 ? std::min(1.0, r * j) : std::max(0.0, 1 - (1 - r) * j);
+  }
+  std::array<bool, 256> plant{};
+  for (int c = 0; c < 256; ++c) plant[size_t(c)] = IsPlantClass(FromId(uint8_t(c)));
+
+  const uint8_t* ts = true_secondary.data.data();
+  const uint8_t* seg = segmentation.data.data();
+  const uint16_t* inst = truth.instance.data.data();
+  uint8_t* out = secondary->data.data();
+  uint32_t* organ_pixels = organ_pixels_.data();
+  uint64_t* keys = keys_.data();
+  const Eigen::Matrix3f R = X_WC.linear().cast<float>();
+  const Vec3f t = X_WC.translation().cast<float>();
+  const noise::ValueNoise3 field{noise::Hash(seed_, 0x5EC0FD), float(1.0 / params_.patch_size_m)};
+  const float pw = float(params_.patch_weight), ow = float(params_.organ_weight);
+  const uint32_t small_px = uint32_t(params_.small_part_px);
+  for (size_t k = 0; k < secondary_flag_.size(); ++k) {
+    const uint8_t flag = secondary_flag_[k];
+    const int channel = std::countr_zero(unsigned(flag));
+    // True pixels (the recall's base, and per organ for small parts) and
+    // those a flag can sit on (predicted plant).
+    int64_t count = 0, eligible = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!(ts[i] & flag)) continue;
+      ++count;
+      ++organ_pixels[inst[i]];
+      eligible += plant[seg[i]];
+    }
+    if (count == 0) continue;
+    const int64_t keep = std::min<int64_t>(eligible, std::llround(share[k] * double(count)));
+    // Misses: the highest-ranked eligible pixels; the rest is predicted.
+    int64_t m = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!(ts[i] & flag) || !plant[seg[i]]) continue;
+      if (keep == eligible) {
+        out[i] |= flag;
+        continue;
+      }
+      const int v = int(i / size_t(w)), u = int(i - size_t(v) * w);
+      const Vec3f p = WorldPoint(truth, camera, R, t, u, v);
+      float ch[4];
+      field.Eval(p.x(), p.y(), p.z(), ch);
+      const uint64_t organ = inst[i] ? inst[i] : 0x10000u;
+      const float bias = noise::FastNormal(noise::Hash(noise::Hash(seed_, 0x5EC0B1A5ull + flag), organ));
+      const bool small = inst[i] && organ_pixels[inst[i]] < small_px;
+      const float score = pw * ch[channel] + ow * bias + (small ? 100.0f : 0.0f);
+      keys[m++] = noise::DescendingKey(score, uint32_t(i));
+    }
+    for (size_t i = 0; i < n; ++i)
+      if (ts[i] & flag) organ_pixels[inst[i]] = 0;
+    if (keep == eligible) continue;
+    const int64_t miss = eligible - keep;
+    std::nth_element(keys, keys + miss, keys + eligible);
+    for (int64_t j = miss; j < eligible; ++j) out[noise::KeyIndex(keys[j])] |= flag;
+  }
 }
 
 }  // namespace pb::sim

@@ -26,6 +26,23 @@
 //
 // Confidence (probability * 255): high on correct pixels, lower near the
 // predicted class boundaries, low on wrong pixels.
+//
+// Secondary labels (Vid2Cuts' second mask: cut wounds, dry wood, buds;
+// SecondaryFlag bits) come from the true ones (sim/secondary_labels.h) by
+// ApplySecondary, after Apply. Each listed secondary class keeps a share
+// secondary_recall of its true pixels in the frame (jittered by
+// frame_jitter); a flag sits on top of wood, so it is only predicted where
+// the primary prediction is a plant class, and the pixels the primary
+// prediction lost count as misses. Which pixels are missed is ranked like
+// the primary misses, minus the boundary term: the world-anchored patch
+// field, the per-organ bias (per instance and flag) and small parts first,
+// so a bud is mostly found whole or not at all, the same in nearby views
+// (the paper: many buds are not detected). There are no false positives,
+// a simplification: the paper's secondary precision (0.44-0.54, Table 3)
+// says a real network has about as many false as true secondary pixels,
+// but not where they fall, so this model places none. Classes not listed
+// are never predicted. Secondary noise draws from its own Rng, so the
+// primary images do not change with it.
 #pragma once
 
 #include <cstdint>
@@ -67,6 +84,9 @@ struct SegmentationParams {
   double confidence_boundary_drop = 0.35;  // its drop on a predicted boundary
   double confidence_wrong = 0.55;      // mean probability on wrong pixels
   double confidence_noise = 0.05;      // std of the probability's per-pixel noise
+  // Secondary classes predicted (names of SecondaryClassNames()); the rest never.
+  std::vector<std::string> secondary_classes = {"wound", "dry", "bud"};
+  std::vector<double> secondary_recall = {1.0, 1.0, 1.0};  // per secondary class: share of its pixels predicted
 
   // The parameters of a preset; InputError naming it and the valid ones.
   static SegmentationParams FromPreset(const std::string& name);
@@ -99,11 +119,19 @@ struct SegmentationParams {
       "probability drop on predicted boundaries", Range{0.0, 1.0});
     a("confidence_wrong", confidence_wrong, "mean probability on wrong pixels", Range{0.0, 1.0});
     a("confidence_noise", confidence_noise, "std of per-pixel probability noise", Range{0.0, 1.0});
+    a("secondary_classes", secondary_classes,
+      "secondary classes predicted (wound, dry, bud); others never");
+    a("secondary_recall", secondary_recall, "per secondary class: share of its pixels predicted",
+      Range{0.0, 1.0});
   }
-  // Cross-field checks (list lengths, class names, confusion entries),
-  // InputError naming the field and the entry.
+  // Cross-field checks (list lengths, class names, confusion entries, the
+  // secondary lists), InputError naming the field and the entry.
   void Validate() const;
 };
+
+// The secondary class names, in the order of their SecondaryFlag bits:
+// "wound", "dry", "bud".
+const std::vector<std::string>& SecondaryClassNames();
 
 // Applies one SegmentationParams. `seed` fixes the world-anchored fields and
 // the per-organ biases for a whole episode (so that views agree); the Rng of
@@ -117,6 +145,12 @@ class SegmentationErrorModel {
   // with `camera`; its true depth anchors the fields in the world).
   void Apply(const RenderedFrame& truth, const CameraIntrinsics& camera, const Pose& X_WC,
              Rng& rng, LabelImage* segmentation, ConfidenceImage* confidence);
+  // Predicted secondary flags of the same view from its true flags
+  // (LabelTrueSecondary) and the predicted classes Apply gave. `rng` drives
+  // the per-frame jitter: give it a stream of its own.
+  void ApplySecondary(const RenderedFrame& truth, const LabelImage& true_secondary,
+                      const LabelImage& segmentation, const CameraIntrinsics& camera, const Pose& X_WC,
+                      Rng& rng, LabelImage* secondary);
 
  private:
   struct Route {
@@ -139,6 +173,8 @@ class SegmentationErrorModel {
   int8_t index_of_[256];             // class id -> index, -1 for background
   std::vector<double> recall_, fpr_; // scaled by error_scale
   std::vector<Route> routes_;
+  std::vector<uint8_t> secondary_flag_;      // SecondaryFlag of each listed secondary class
+  std::vector<double> secondary_recall_;     // scaled by error_scale
   std::vector<int64_t> routed_;     // this frame's pixel count per route
   // Scratch, sized to the image once.
   std::vector<int8_t> label_;        // true index, -1 background

@@ -1,6 +1,7 @@
 #include "sim/sensor_model.h"
 
 #include "sim/depth_noise.h"
+#include "sim/secondary_labels.h"
 
 namespace pb::sim {
 
@@ -20,6 +21,8 @@ void RenderFrames(const Scene& scene, const SensorParams& sensors, const std::ve
   Rng depth_rng = rng.Fork("depth");
   Rng segmentation_rng = rng.Fork("segmentation");
   Rng pose_rng = rng.Fork("pose");
+  // Forked last: the streams above are those of a build without it.
+  Rng secondary_rng = rng.Fork("secondary");
   DepthNoiseModel depth(sensors.camera.depth, camera);
   SegmentationErrorModel segmentation(sensors.segmentation, segmentation_rng.NextU64());
 
@@ -29,6 +32,7 @@ void RenderFrames(const Scene& scene, const SensorParams& sensors, const std::ve
   const std::vector<Pose> reported = ApplyPoseNoise(sensors.pose, X_WC_true, pose_rng);
 
   RenderedFrame rendered;
+  LabelImage true_secondary;
   for (size_t k = 0; k < trajectory.size(); ++k) {
     renderer.Render(trajectory[k].X_WC, &rendered);
     DatasetFrame frame;
@@ -39,6 +43,10 @@ void RenderFrames(const Scene& scene, const SensorParams& sensors, const std::ve
     // The network sees the scene from where the camera truly was.
     segmentation.Apply(rendered, camera, trajectory[k].X_WC, segmentation_rng, &frame.sensors.segmentation,
                        &frame.sensors.confidence);
+    LabelTrueSecondary(scene.secondary, rendered.depth, rendered.instance, camera, trajectory[k].X_WC,
+                       &true_secondary);
+    segmentation.ApplySecondary(rendered, true_secondary, frame.sensors.segmentation, camera,
+                                trajectory[k].X_WC, secondary_rng, &frame.sensors.secondary);
     frame.sensors.rgb = std::move(rendered.rgb);
     frame.semantic = std::move(rendered.semantic);
     frame.instance = std::move(rendered.instance);

@@ -44,10 +44,11 @@ SensorParams IdealSensors(const SensorParams& sensors);
 
 // Renders every pose of `scene` with the camera and renderer of `sensors`
 // and applies the sensor models: noisy depth, predicted segmentation and
-// confidence, reported poses; the true labels and poses are kept for
-// evaluation. Depth, segmentation and poses draw from their own streams
-// forked from `rng` ("depth", "segmentation", "pose"), so changing one model
-// never changes another's numbers.
+// confidence, predicted secondary labels (from scene.secondary), reported
+// poses; the true labels and poses are kept for evaluation. Depth,
+// segmentation, poses and the secondary labels draw from their own streams
+// forked from `rng` ("depth", "segmentation", "pose", "secondary"), so
+// changing one model never changes another's numbers.
 Dataset RenderDataset(const Scene& scene, const SensorParams& sensors,
                       const std::vector<TimedPose>& trajectory, Rng& rng);
 // The same, frame by frame into `sink` instead of memory (a long scan

@@ -109,7 +109,7 @@ TEST(WriteDataset, WritesTheDesignLayout) {
   const size_t n = f.dataset.sensors.frames.size();
   ASSERT_EQ(n, 30u);  // two regions of the 15-pose scan
   EXPECT_FALSE(fs::exists(f.dir.string() + ".partial"));
-  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "semantic", "instance"}) {
+  for (const char* sub : {"rgb", "depth", "segmentation", "confidence", "secondary", "semantic", "instance"}) {
     size_t files = 0;
     for (const auto& e : fs::directory_iterator(f.dir / sub)) files += e.path().extension() == ".png";
     EXPECT_EQ(files, n) << sub;
@@ -123,6 +123,7 @@ TEST(WriteDataset, WritesTheDesignLayout) {
   EXPECT_EQ(type_of("depth"), CV_16UC1);
   EXPECT_EQ(type_of("segmentation"), CV_8UC1);
   EXPECT_EQ(type_of("confidence"), CV_8UC1);
+  EXPECT_EQ(type_of("secondary"), CV_8UC1);
   EXPECT_EQ(type_of("semantic"), CV_8UC1);
   EXPECT_EQ(type_of("instance"), CV_16UC1);
   // camera.json holds exactly the DESIGN fields.
@@ -233,12 +234,16 @@ TEST(WriteDataset, TheReaderGivesBackWhatThePipelineReadsFromMemory) {
   EXPECT_DOUBLE_EQ(disk.camera.cy, memory.camera.cy);
   EXPECT_DOUBLE_EQ(disk.camera.max_depth, memory.camera.max_depth);
   ASSERT_EQ(disk.frames.size(), memory.frames.size());
+  size_t flagged = 0;  // secondary pixels: the scan shows buds and wounds
   for (size_t k = 0; k < disk.frames.size(); ++k) {
     const SensorFrame &a = disk.frames[k], &b = memory.frames[k];
     EXPECT_NEAR(a.timestamp, b.timestamp, 1e-6);
     EXPECT_LT((a.X_WC.matrix() - b.X_WC.matrix()).cwiseAbs().maxCoeff(), 1e-8);
     EXPECT_EQ(a.segmentation.data, b.segmentation.data);  // lossless
     EXPECT_EQ(a.confidence.data, b.confidence.data);
+    ASSERT_EQ(a.secondary.data.size(), b.secondary.data.size());
+    EXPECT_EQ(a.secondary.data, b.secondary.data);
+    for (uint8_t bits : b.secondary.data) flagged += bits != 0;
     ASSERT_EQ(a.rgb.data.size(), b.rgb.data.size());
     EXPECT_EQ(0, std::memcmp(a.rgb.data.data(), b.rgb.data.data(), a.rgb.data.size() * sizeof(Rgb8)));
     float worst = 0;
@@ -246,6 +251,7 @@ TEST(WriteDataset, TheReaderGivesBackWhatThePipelineReadsFromMemory) {
       worst = std::max(worst, std::abs(a.depth.data[i] - b.depth.data[i]));
     EXPECT_LE(worst, 0.5f / 5000.0f + 1e-7f);  // half a depth unit
   }
+  EXPECT_GT(flagged, 100u);
 }
 
 // Matches each cut of `a` to the nearest cut of `b`; expects the same number

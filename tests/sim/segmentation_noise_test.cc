@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -14,6 +15,8 @@
 #include "plants/grapevine.h"
 #include "sim/renderer.h"
 #include "sim/scene.h"
+#include "sim/secondary_labels.h"
+#include "sim/sensor_model.h"
 #include "sim_test_util.h"
 
 namespace pb::sim {
@@ -349,6 +352,227 @@ TEST(SegmentationParams, BadEntriesAreNamed) {
   EXPECT_NE(m.find("twig"), std::string::npos) << m;
   m = message("preset: pepper_paper\nrecall: [0.9, 0.9]\n");
   EXPECT_NE(m.find("recall"), std::string::npos) << m;
+}
+
+// Secondary labels (wound, dry, bud) of the vine's views: true pixels,
+// predicted ones, and predicted ones that are false or off the wood.
+struct SecondaryCounts {
+  std::array<double, 3> truth{}, predicted{}, false_or_off_wood{};
+};
+constexpr uint8_t kFlags[3] = {kSecondaryWound, kSecondaryDry, kSecondaryBud};
+
+// A cane-pruned vine as in the Vid2Cuts vineyards, with more dry wood than
+// the default, and 12 views of its head (old cut wounds, dry stubs) and of
+// the canes beside it (buds).
+struct SecondaryVine {
+  Scene scene;
+  std::vector<Pose> views;
+};
+const SecondaryVine& Vid2CutsVine() {
+  static const SecondaryVine v = [] {
+    plants::GrapevineParams gp;
+    gp.ApplyPreset("field_cane_pruned");
+    gp.dry_probability = 0.4;
+    const plants::PlantModel plant = plants::GrowGrapevine(gp, agronomy::PruningRules{}, 4);
+    SecondaryVine out;
+    out.scene = AssembleScene(SceneParams{}, plant);
+    Vec3 head = Vec3::Zero();
+    for (const plants::Organ& o : plant.organs)
+      if (o.cls == SemanticClass::kTrunk) head = o.skeleton.back().head<3>();
+    for (int i = 0; i < 12; ++i) {
+      const Vec3 target = head + Vec3(0.15 * std::sin(0.9 * i), 0.0, 0.06 * std::cos(1.7 * i));
+      out.views.push_back(LookAt(target + Vec3(0.1 * std::cos(1.1 * i), 0.4, 0.08 * std::sin(0.6 * i)), target));
+    }
+    return out;
+  }();
+  return v;
+}
+
+SecondaryCounts MeasureSecondary(const SegmentationParams& params, uint64_t seed,
+                                 bool expect_truth = false) {
+  const CameraIntrinsics k = Camera();
+  const Scene& scene = Vid2CutsVine().scene;
+  const EmbreeRenderer renderer(scene);
+  SegmentationErrorModel model(params, seed);
+  Rng rng(seed + 1), secondary_rng(seed + 2);
+  SecondaryCounts n;
+  LabelImage seg, truth, predicted;
+  ConfidenceImage conf;
+  for (const Pose& X_WC : Vid2CutsVine().views) {
+    const RenderedFrame frame = renderer.Render(X_WC, k);
+    model.Apply(frame, k, X_WC, rng, &seg, &conf);
+    LabelTrueSecondary(scene.secondary, frame.depth, frame.instance, k, X_WC, &truth);
+    model.ApplySecondary(frame, truth, seg, k, X_WC, secondary_rng, &predicted);
+    if (expect_truth) {
+      EXPECT_EQ(predicted.data, truth.data);
+    }
+    for (size_t i = 0; i < seg.data.size(); ++i) {
+      for (int b = 0; b < 3; ++b) {
+        const bool t = truth.data[i] & kFlags[b], p = predicted.data[i] & kFlags[b];
+        n.truth[size_t(b)] += t;
+        n.predicted[size_t(b)] += p;
+        n.false_or_off_wood[size_t(b)] += p && (!t || !IsPlantClass(FromId(seg.data[i])));
+      }
+    }
+  }
+  return n;
+}
+
+TEST(SecondaryLabels, PerfectIsTheTruth) {
+  const SegmentationParams perfect = SegmentationParams::FromPreset("perfect");
+  EXPECT_EQ(perfect.secondary_classes, (std::vector<std::string>{"wound", "dry", "bud"}));
+  EXPECT_EQ(perfect.secondary_recall, (std::vector<double>{1.0, 1.0, 1.0}));
+  const SecondaryCounts n = MeasureSecondary(perfect, 3, true);
+  std::printf("[calib] true secondary px over 12 views: wound %.0f, dry %.0f, bud %.0f\n", n.truth[0],
+              n.truth[1], n.truth[2]);
+  EXPECT_GT(n.truth[0], 1000) << "the vine shows its cut wounds";
+  EXPECT_GT(n.truth[1], 1000) << "the vine shows dry wood";
+  EXPECT_GT(n.truth[2], 1000) << "the vine shows its buds";
+}
+
+TEST(SecondaryLabels, Vid2CutsDdrnetMeetsThePaperRecalls) {
+  // Vid2Cuts table 3: recall of cut wounds 0.17, dry 0.09, buds 0.03.
+  const SegmentationParams p = SegmentationParams::FromPreset("vid2cuts_ddrnet");
+  EXPECT_EQ(p.secondary_classes, (std::vector<std::string>{"wound", "dry", "bud"}));
+  const SecondaryCounts n = MeasureSecondary(p, 17);
+  const double paper[3] = {0.17, 0.09, 0.03};
+  const char* names[3] = {"wound", "dry", "bud"};
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_EQ(n.false_or_off_wood[size_t(b)], 0) << names[b] << ": no false positives, only on wood";
+    ASSERT_GT(n.truth[size_t(b)], 1000) << names[b];
+    const double recall = n.predicted[size_t(b)] / n.truth[size_t(b)];
+    std::printf("[calib] vid2cuts_ddrnet %-5s recall %.3f target %.2f (%.0f true px)\n", names[b], recall,
+                paper[b], n.truth[size_t(b)]);
+    EXPECT_NEAR(recall, paper[b], 0.3 * paper[b] + 0.005) << names[b];
+  }
+  // Bud recall 0.03 on its own, with a perfect primary network.
+  SegmentationParams buds = SegmentationParams::FromPreset("perfect");
+  buds.secondary_recall = {1.0, 1.0, 0.03};
+  const SecondaryCounts m = MeasureSecondary(buds, 5);
+  ASSERT_GT(m.truth[2], 1000);
+  EXPECT_NEAR(m.predicted[2] / m.truth[2], 0.03, 0.01);
+  EXPECT_EQ(m.predicted[0], m.truth[0]);
+  EXPECT_EQ(m.false_or_off_wood[2], 0);
+}
+
+TEST(SecondaryLabels, NetworksWithoutTheSecondaryMaskPredictNone) {
+  for (const char* preset : {"pepper_paper", "moderate"}) {
+    const SegmentationParams p = SegmentationParams::FromPreset(preset);
+    EXPECT_TRUE(p.secondary_classes.empty()) << preset;
+  }
+  SegmentationParams p = SegmentationParams::FromPreset("perfect");
+  p.secondary_classes = {"bud"};
+  p.secondary_recall = {1.0};
+  const SecondaryCounts n = MeasureSecondary(p, 3);
+  EXPECT_EQ(n.predicted[0], 0);
+  EXPECT_EQ(n.predicted[1], 0);
+  EXPECT_EQ(n.predicted[2], n.truth[2]);
+}
+
+// Which buds a network finds stays the same in nearby views (world-anchored
+// patches, per-organ bias), and changes with the seed.
+TEST(SecondaryLabels, MissesStayWithTheSameBudsAcrossNearbyViews) {
+  const CameraIntrinsics k = Camera();
+  const Scene& scene = Vid2CutsVine().scene;
+  const EmbreeRenderer renderer(scene);
+  SegmentationParams p = SegmentationParams::FromPreset("perfect");
+  p.secondary_recall = {1.0, 1.0, 0.3};
+  // Two views 2 cm apart.
+  const Pose a = Vid2CutsVine().views[0];
+  Pose b = a;
+  b.translation() += Vec3(0.02, 0.0, 0.01);
+  // Share of each bud's pixels predicted bud, for buds seen well.
+  auto found = [&](SegmentationErrorModel& model, const Pose& X_WC) {
+    const RenderedFrame f = renderer.Render(X_WC, k);
+    LabelImage seg, truth, predicted;
+    ConfidenceImage conf;
+    Rng rng(1), secondary_rng(2);
+    model.Apply(f, k, X_WC, rng, &seg, &conf);
+    LabelTrueSecondary(scene.secondary, f.depth, f.instance, k, X_WC, &truth);
+    model.ApplySecondary(f, truth, seg, k, X_WC, secondary_rng, &predicted);
+    std::map<uint16_t, std::pair<double, double>> n;
+    for (size_t i = 0; i < truth.data.size(); ++i) {
+      if (!(truth.data[i] & kSecondaryBud)) continue;
+      n[f.instance.data[i]].first += bool(predicted.data[i] & kSecondaryBud);
+      n[f.instance.data[i]].second += 1;
+    }
+    std::map<uint16_t, double> share;
+    for (const auto& [id, c] : n)
+      if (c.second >= 10) share[id] = c.first / c.second;
+    return share;
+  };
+  SegmentationErrorModel model(p, 41), other(p, 42);
+  const auto sa = found(model, a), sb = found(model, b), sc = found(other, b);
+  double same = 0, reseeded = 0;
+  int buds = 0;
+  for (const auto& [id, share] : sa) {
+    if (!sb.count(id) || !sc.count(id)) continue;
+    same += std::abs(share - sb.at(id));
+    reseeded += std::abs(share - sc.at(id));
+    ++buds;
+  }
+  std::printf("[calib] per-bud found share differs by %.3f between nearby views, %.3f with another "
+              "seed (%d buds)\n",
+              same / std::max(buds, 1), reseeded / std::max(buds, 1), buds);
+  ASSERT_GE(buds, 8);
+  EXPECT_LT(same, 0.6 * reseeded);
+}
+
+// The secondary stream is separate: changing the secondary model leaves the
+// depth, the primary segmentation, its confidence and the poses as they were.
+TEST(SecondaryLabels, SeededAndLeaveThePrimaryImagesAlone) {
+  const Scene& scene = Vid2CutsVine().scene;
+  std::vector<TimedPose> poses;
+  const std::vector<Pose>& views = Vid2CutsVine().views;
+  for (size_t i = 0; i < 4; ++i) poses.push_back({double(i), views[i * 5]});
+  SensorParams sensors;
+  sensors.camera = CameraParams::FromPreset("realsense_d405");
+  sensors.segmentation = SegmentationParams::FromPreset("vid2cuts_ddrnet");
+  sensors.segmentation.secondary_recall = {0.5, 0.5, 0.5};
+  sensors.pose = PoseNoiseParams::FromPreset("odometry");
+  SensorParams other = sensors;
+  other.segmentation.secondary_recall = {0.2, 1.0, 0.8};
+  Rng r1(7), r2(7), r3(7);
+  const Dataset d1 = RenderDataset(scene, sensors, poses, r1);
+  const Dataset d2 = RenderDataset(scene, sensors, poses, r2);
+  const Dataset d3 = RenderDataset(scene, other, poses, r3);
+  size_t flagged = 0;
+  bool differs = false;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const SensorFrame &a = d1.sensors.frames[k], &b = d2.sensors.frames[k], &c = d3.sensors.frames[k];
+    EXPECT_EQ(a.secondary.data, b.secondary.data);
+    EXPECT_EQ(a.depth.data, c.depth.data);
+    EXPECT_EQ(a.segmentation.data, c.segmentation.data);
+    EXPECT_EQ(a.confidence.data, c.confidence.data);
+    EXPECT_TRUE(a.X_WC.matrix() == c.X_WC.matrix());
+    for (uint8_t bits : a.secondary.data) flagged += bits != 0;
+    differs = differs || a.secondary.data != c.secondary.data;
+  }
+  EXPECT_GT(flagged, 50u);
+  EXPECT_TRUE(differs);
+}
+
+TEST(SegmentationParams, BadSecondaryEntriesAreNamed) {
+  auto message = [](const std::string& yaml) {
+    try {
+      ReadConfigNode<SegmentationParams>(YAML::Load(yaml), "exp.yaml", "segmentation");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string m = message("secondary_classes: [bud, scar]\nsecondary_recall: [0.1, 0.2]\n");
+  EXPECT_NE(m.find("secondary_classes"), std::string::npos) << m;
+  EXPECT_NE(m.find("scar"), std::string::npos) << m;
+  EXPECT_NE(m.find("wound, dry, bud"), std::string::npos) << m;
+  m = message("secondary_classes: [bud, bud]\nsecondary_recall: [0.1, 0.2]\n");
+  EXPECT_NE(m.find("listed twice"), std::string::npos) << m;
+  m = message("secondary_classes: [bud]\n");
+  EXPECT_NE(m.find("secondary_recall (3 values)"), std::string::npos) << m;
+  m = message("secondary_recall: [0.1, 1.5, 0.2]\n");
+  EXPECT_NE(m.find("secondary_recall"), std::string::npos) << m;
+  EXPECT_NE(m.find("1.5"), std::string::npos) << m;
+  EXPECT_EQ(message("preset: vid2cuts_ddrnet\nsecondary_recall: [0.2, 0.1, 0.05]\n"), "no error");
 }
 
 }  // namespace
