@@ -26,9 +26,9 @@ struct SemanticPoint {
 
 using SemanticCloud = std::vector<SemanticPoint>;
 
-// Binary little-endian PLY with x y z, class-coloured r g b, class, prob and
-// node_prob.
-// Written atomically.
+// Binary little-endian PLY with x y z (float), class-coloured red green blue
+// (uchar), class (uchar), prob and node_prob (float), and secondary (uchar,
+// the SecondaryFlag bits). Written atomically.
 void WriteSemanticPly(const std::filesystem::path& path, const SemanticCloud& cloud);
 
 }  // namespace pb

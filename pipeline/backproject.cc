@@ -36,6 +36,9 @@ void CheckSizes(const SensorFrame& frame) {
   const ConfidenceImage& confidence = frame.confidence;
   if (!confidence.empty() && (confidence.width != depth.width || confidence.height != depth.height))
     throw InputError("confidence image size differs from the depth image");
+  const LabelImage& secondary = frame.secondary;
+  if (!secondary.empty() && (secondary.width != depth.width || secondary.height != depth.height))
+    throw InputError("secondary image size differs from the depth image");
 }
 
 // Calls fn(du, dv, z) for each pixel with a valid depth and the label of
@@ -179,6 +182,7 @@ CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, 
   const ConfidenceImage& confidence = frame.confidence;
   // Without a confidence image every label counts as certain.
   const bool has_confidence = !confidence.empty();
+  const bool has_secondary = !frame.secondary.empty();
   PB_CHECK(camera.fx > 0 && camera.fy > 0, "camera focal lengths must be positive");
   const bool* plant = Plant().plant;
   const uint8_t kNodeId = ToId(SemanticClass::kNode);
@@ -201,6 +205,7 @@ CameraCloud BackprojectDepth(const SensorFrame& frame, const DepthImage& depth, 
       pt.cls = lrow[u];
       pt.prob = has_confidence ? float(confidence.at(u, v)) / 255.0f : 1.0f;
       pt.node_prob = pt.cls == kNodeId ? pt.prob : 0.0f;
+      pt.secondary = has_secondary ? frame.secondary.at(u, v) : uint8_t(0);
       cloud.push_back(pt);
     }
   }
@@ -218,6 +223,7 @@ SemanticCloud ToWorld(const CameraCloud& cloud_C, const Pose& X_WC) {
     pt.cls = q.cls;
     pt.prob = q.prob;
     pt.node_prob = q.node_prob;
+    pt.secondary = q.secondary;
     cloud.push_back(pt);
   }
   return cloud;

@@ -104,6 +104,7 @@ struct CameraPoint {
   uint8_t cls = 0;
   float prob = 1.0f;
   float node_prob = 0.0f;  // SemanticPoint::node_prob
+  uint8_t secondary = 0;   // the pixel's secondary flags (SensorFrame::secondary), 0 without
 };
 using CameraCloud = std::vector<CameraPoint>;
 

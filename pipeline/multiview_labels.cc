@@ -2,7 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <string>
+#include <string_view>
 #include <tuple>
 
 #include "core/error.h"
@@ -17,8 +19,9 @@ void CheckKeyframe(const SensorStream& stream, int k) {
   const SensorFrame& f = stream.frames[size_t(k)];
   const CameraIntrinsics& cam = stream.camera;
   for (const auto& [name, w, h] : {std::tuple{"depth", f.depth.width, f.depth.height},
-                                   std::tuple{"segmentation", f.segmentation.width, f.segmentation.height}})
-    if (w != cam.width || h != cam.height)
+                                   std::tuple{"segmentation", f.segmentation.width, f.segmentation.height},
+                                   std::tuple{"secondary", f.secondary.width, f.secondary.height}})
+    if ((w != cam.width || h != cam.height) && !(name == std::string_view("secondary") && f.secondary.empty()))
       throw InputError("multi-view labels: keyframe " + std::to_string(k) + " has a " +
                        std::to_string(w) + "x" + std::to_string(h) + " " + name + " image but the camera is " +
                        std::to_string(cam.width) + "x" + std::to_string(cam.height));
@@ -42,10 +45,12 @@ MultiviewLabels VoteMultiviewLabels(const SemanticCloud& cloud, const SensorStre
   out.winner.assign(cloud.size(), 0);
   std::array<uint16_t, 256> count{};
   std::vector<uint8_t> voted;  // the classes with votes for the current point
+  constexpr uint8_t kFlags[] = {kSecondaryWound, kSecondaryDry, kSecondaryBud};
   for (size_t i = 0; i < cloud.size(); ++i) {
     SemanticPoint& pt = out.cloud[i];
     // One vote per keyframe in which the point is visible.
     voted.clear();
+    std::array<uint16_t, std::size(kFlags)> flagged{};
     for (size_t j = 0; j < keyframes.size(); ++j) {
       const SensorFrame& f = stream.frames[size_t(keyframes[j])];
       const Vec3 p_C = X_CW[j] * pt.p.cast<double>();
@@ -59,6 +64,8 @@ MultiviewLabels VoteMultiviewLabels(const SemanticCloud& cloud, const SensorStre
       if (std::abs(double(z) - p_C.z()) > params.depth_tolerance) continue;
       if (count[c]++ == 0) voted.push_back(c);
       ++out.votes[i];
+      const uint8_t bits = f.secondary.empty() ? uint8_t(0) : f.secondary.at(int(u), int(v));
+      for (size_t b = 0; b < std::size(kFlags); ++b) flagged[b] += (bits & kFlags[b]) != 0;
     }
     if (voted.empty()) continue;
     // The most votes wins; ties go to the fused class, else the lowest id.
@@ -71,6 +78,10 @@ MultiviewLabels VoteMultiviewLabels(const SemanticCloud& cloud, const SensorStre
     pt.cls = best;
     pt.prob = float(out.winner[i]) / float(out.votes[i]);
     pt.node_prob = pt.cls == ToId(SemanticClass::kNode) ? pt.prob : 0.0f;
+    // Each flag by at least half of the votes (ties set it).
+    pt.secondary = 0;
+    for (size_t b = 0; b < std::size(kFlags); ++b)
+      if (2 * flagged[b] >= out.votes[i]) pt.secondary |= kFlags[b];
   }
   return out;
 }

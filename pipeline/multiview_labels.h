@@ -24,6 +24,12 @@
 //    A voted point's prob becomes the winning share of its votes (the
 //    multi-view estimate of its class probability), and node_prob follows
 //    it as SemanticPoint defines (prob where the class is node, else 0).
+//  - Secondary labels (cut wounds, dry wood, buds: SecondaryFlag bits) are
+//    voted flag by flag over the same keyframes: a voted point has a flag
+//    when at least half of the keyframes in which it is visible show it at
+//    its pixel (a tie sets it: the flags are rare, and a network misses
+//    them far more often than it invents them). A keyframe without a
+//    secondary image shows no flags. An unvoted point keeps its fused flags.
 #pragma once
 
 #include <cstdint>
@@ -58,7 +64,8 @@ struct MultiviewLabels {
 // `keyframes`: indices into stream.frames; `X_WC`: the pose of each frame of
 // the stream (the reported ones, or the pipeline's registered poses).
 // Throws InputError when a keyframe index is out of range or a keyframe's
-// depth or segmentation is not of the camera's size.
+// depth, segmentation or (when present) secondary image is not of the
+// camera's size.
 MultiviewLabels VoteMultiviewLabels(const SemanticCloud& cloud, const SensorStream& stream,
                                     const std::vector<int>& keyframes, const std::vector<Pose>& X_WC,
                                     const MultiviewLabelParams& params);

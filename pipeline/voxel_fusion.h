@@ -1,6 +1,7 @@
 // Max-probability fusion on a hashed voxel grid (the grapevine paper's point
 // selection merge): one point per voxel; a new observation replaces the
-// stored one only when its class probability is higher. A hash map instead
+// stored one only when its class probability is higher. The stored point is
+// that observation whole: its class, probabilities and secondary flags. A hash map instead
 // of pcl::VoxelGrid, which overflows its int32 index beyond ~2 m^3 at 1 mm.
 #pragma once
 

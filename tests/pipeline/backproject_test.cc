@@ -147,9 +147,33 @@ TEST(Backproject, NodeProbabilityIsTheConfidenceOfNodePixels) {
   EXPECT_FLOAT_EQ(cloud[1].prob, 230.0f / 255.0f);
 }
 
+TEST(Backproject, SecondaryFlagsOfThePixelGoWithItsPoint) {
+  const CameraIntrinsics cam = SmallCamera();
+  SensorFrame f;
+  f.depth = DepthImage(cam.width, cam.height, 0.0f);
+  f.segmentation = LabelImage(cam.width, cam.height, ToId(SemanticClass::kCane));
+  f.depth.at(3, 4) = f.depth.at(5, 4) = f.depth.at(7, 2) = 0.5f;
+  // Without a secondary image every point has none.
+  for (const SemanticPoint& pt : BackprojectFrame(f, cam, {})) EXPECT_EQ(pt.secondary, 0);
+  f.secondary = LabelImage(cam.width, cam.height, 0);
+  f.secondary.at(3, 4) = kSecondaryBud;
+  f.secondary.at(7, 2) = kSecondaryDry | kSecondaryWound;
+  f.secondary.at(6, 4) = kSecondaryBud;  // no depth: no point
+  const SemanticCloud cloud = BackprojectFrame(f, cam, {});
+  ASSERT_EQ(cloud.size(), 3u);
+  // Row by row: (7, 2), then (3, 4) and (5, 4).
+  EXPECT_EQ(cloud[0].secondary, kSecondaryDry | kSecondaryWound);
+  EXPECT_EQ(cloud[1].secondary, kSecondaryBud);
+  EXPECT_EQ(cloud[2].secondary, 0);
+  EXPECT_EQ(BackprojectToCamera(f, cam, {})[1].secondary, kSecondaryBud);
+}
+
 TEST(Backproject, MismatchedImagesAreAnInputError) {
   const CameraIntrinsics cam = SmallCamera();
   PlaneShot shot = MakePlaneShot(cam);
+  shot.frame.secondary = LabelImage(10, 10, 0);
+  EXPECT_THROW(BackprojectFrame(shot.frame, cam, {}), InputError);
+  shot.frame.secondary = {};
   shot.frame.segmentation = LabelImage(10, 10, 5);
   EXPECT_THROW(BackprojectFrame(shot.frame, cam, {}), InputError);
 }

@@ -49,6 +49,25 @@ TEST(VoxelFusion, NodeProbabilityTravelsWithTheSelectedObservation) {
   EXPECT_EQ(cloud[0].node_prob, 0.0f);
 }
 
+// The secondary flags (wound, dry, bud) are those of the observation kept,
+// like its class.
+TEST(VoxelFusion, SecondaryFlagsTravelWithTheSelectedObservation) {
+  SemanticPoint bud = Pt(0.0102f, 0.0203f, 0.0304f, SemanticClass::kNode, 0.7f);
+  bud.secondary = kSecondaryBud;
+  SemanticPoint weak = Pt(0.0101f, 0.0206f, 0.0302f, SemanticClass::kCane, 0.5f);
+  weak.secondary = kSecondaryDry;
+  SemanticPoint strong = Pt(0.0107f, 0.0201f, 0.0309f, SemanticClass::kCane, 0.9f);
+  strong.secondary = kSecondaryWound;
+  VoxelFusion fusion({});
+  fusion.Add({bud});
+  fusion.Add({weak});  // less confident: the bud stays, without the dry flag
+  ASSERT_EQ(fusion.Cloud().size(), 1u);
+  EXPECT_EQ(fusion.Cloud()[0].secondary, kSecondaryBud);
+  fusion.Add({strong});  // more confident: its flags replace the bud's
+  EXPECT_EQ(fusion.Cloud()[0].cls, ToId(SemanticClass::kCane));
+  EXPECT_EQ(fusion.Cloud()[0].secondary, kSecondaryWound);
+}
+
 TEST(VoxelFusion, DensePatchGivesOnePointPerVoxel) {
   FusionParams params;
   params.voxel_size = 0.001;

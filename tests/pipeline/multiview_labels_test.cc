@@ -122,9 +122,48 @@ TEST(Multiview, DepthToleranceDecidesVisibility) {
   EXPECT_EQ(Vote(OnePoint(SemanticClass::kLeaf), views, loose).votes[0], 2);
 }
 
+// Each flag is set by at least half of the keyframes that see the point.
+TEST(Multiview, SecondaryFlagsAreVotedFlagByFlag) {
+  Views views;
+  views.AddFacing({0, 0.4, 0}, SemanticClass::kCane);
+  views.AddFacing({0.1, 0.4, 0.05}, SemanticClass::kCane);
+  views.AddFacing({-0.1, 0.4, 0}, SemanticClass::kCane);
+  // An occluded keyframe showing every flag does not vote.
+  views.AddFacing({0, 0.4, 0.1}, SemanticClass::kCane, -0.05f);
+  const uint8_t all = kSecondaryWound | kSecondaryDry | kSecondaryBud;
+  auto flags = [&](int k, uint8_t bits) { views.stream.frames[size_t(k)].secondary = LabelImage(64, 48, bits); };
+  flags(0, kSecondaryBud | kSecondaryDry);
+  flags(1, kSecondaryBud);
+  flags(2, 0);
+  flags(3, all);
+  SemanticCloud cloud = OnePoint(SemanticClass::kCane);
+  cloud[0].secondary = kSecondaryWound;  // the fused flag, outvoted
+  MultiviewLabels out = Vote(cloud, views);
+  ASSERT_EQ(out.votes[0], 3);
+  // Bud in 2 of 3: set. Dry in 1 of 3, wound in 0 of 3: cleared.
+  EXPECT_EQ(out.cloud[0].secondary, kSecondaryBud);
+  // A keyframe without a secondary image shows none: bud in 2 of 4 (a tie) stays set.
+  views.AddFacing({0.05, 0.4, -0.1}, SemanticClass::kCane);
+  out = Vote(cloud, views);
+  ASSERT_EQ(out.votes[0], 4);
+  EXPECT_EQ(out.cloud[0].secondary, kSecondaryBud);
+  // Another keyframe with dry only: bud and dry 2 of 5 each, both cleared.
+  views.AddFacing({-0.05, 0.4, -0.1}, SemanticClass::kCane);
+  flags(5, kSecondaryDry);
+  out = Vote(cloud, views);
+  ASSERT_EQ(out.votes[0], 5);
+  EXPECT_EQ(out.cloud[0].secondary, 0);
+  // Unseen: the fused flags stay.
+  cloud[0].p += Vec3f(0, 0, 3);
+  EXPECT_EQ(Vote(cloud, views).cloud[0].secondary, kSecondaryWound);
+}
+
 TEST(Multiview, KeyframeOfAnotherSizeIsAnInputError) {
   Views views;
   views.AddFacing({0, 0.4, 0}, SemanticClass::kCane);
+  views.stream.frames[0].secondary = LabelImage(32, 24, 0);
+  EXPECT_THROW(Vote(OnePoint(SemanticClass::kLeaf), views), InputError);
+  views.stream.frames[0].secondary = {};
   views.stream.frames[0].segmentation = LabelImage(32, 24, 0);
   EXPECT_THROW(Vote(OnePoint(SemanticClass::kLeaf), views), InputError);
   views.keyframes = {3};
