@@ -20,11 +20,14 @@ void CheckKeyframe(const SensorStream& stream, int k) {
   const CameraIntrinsics& cam = stream.camera;
   for (const auto& [name, w, h] : {std::tuple{"depth", f.depth.width, f.depth.height},
                                    std::tuple{"segmentation", f.segmentation.width, f.segmentation.height},
-                                   std::tuple{"secondary", f.secondary.width, f.secondary.height}})
-    if ((w != cam.width || h != cam.height) && !(name == std::string_view("secondary") && f.secondary.empty()))
+                                   std::tuple{"secondary", f.secondary.width, f.secondary.height}}) {
+    // A frame may have no secondary image at all.
+    const bool absent = name == std::string_view("secondary") && f.secondary.empty();
+    if ((w != cam.width || h != cam.height) && !absent)
       throw InputError("multi-view labels: keyframe " + std::to_string(k) + " has a " +
                        std::to_string(w) + "x" + std::to_string(h) + " " + name + " image but the camera is " +
                        std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  }
 }
 
 }  // namespace

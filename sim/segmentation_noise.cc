@@ -404,10 +404,14 @@ void SegmentationParams::Validate() const {
     if (std::count(secondary_classes.begin(), secondary_classes.end(), name) > 1)
       throw InputError("secondary_classes: '" + name + "' is listed twice");
     const double r = secondary_recall[i];
-    if (!(r >= 0.0 && r <= 1.0) || (1 - r) * error_scale > 1 + 1e-9) {
+    if (!(r >= 0.0 && r <= 1.0)) {
       std::ostringstream os;
-      os << "secondary_recall of '" << name << "' (" << r << ", error_scale " << error_scale
-         << ") must lie in [0, 1]";
+      os << "secondary_recall of '" << name << "' (" << r << ") must lie in [0, 1]";
+      throw InputError(os.str());
+    }
+    if ((1 - r) * error_scale > 1 + 1e-9) {
+      std::ostringstream os;
+      os << "error_scale (" << error_scale << ") makes the secondary_recall of '" << name << "' negative";
       throw InputError(os.str());
     }
   }
@@ -457,7 +461,8 @@ SegmentationErrorModel::SegmentationErrorModel(const SegmentationParams& params,
   routed_.resize(routes_.size());
   const auto& names = SecondaryClassNames();
   for (size_t k = 0; k < params_.secondary_classes.size(); ++k) {
-    const size_t bit = size_t(std::find(names.begin(), names.end(), params_.secondary_classes[k]) - names.begin());
+    const auto it = std::find(names.begin(), names.end(), params_.secondary_classes[k]);
+    const size_t bit = size_t(it - names.begin());
     secondary_flag_.push_back(uint8_t(1u << bit));
     secondary_recall_.push_back(std::clamp(1 - s * (1 - params_.secondary_recall[k]), 0.0, 1.0));
   }

@@ -70,7 +70,7 @@ struct SegmentationParams {
   std::vector<double> recall = std::vector<double>(14, 1.0);  // per class: share of its pixels predicted right
   std::vector<double> false_positive_ratio = std::vector<double>(14, 0.0);  // per class: wrong pixels predicted as it / its true pixels
   std::vector<std::string> confusion;  // "from>to share": where missed pixels go (rest: background)
-  double error_scale = 1.0;            // scales every error (1 - recall, confusion, FP ratio)
+  double error_scale = 1.0;            // scales every error (1 - recall, confusion, FP ratio, 1 - secondary_recall)
   double boundary_weight = 1.0;        // miss ranking: nearness to the class boundary
   double patch_weight = 1.0;           // miss ranking: coherent world-anchored patches
   double organ_weight = 0.5;           // miss ranking: per-organ bias (consistent over views)
@@ -86,7 +86,8 @@ struct SegmentationParams {
   double confidence_noise = 0.05;      // std of the probability's per-pixel noise
   // Secondary classes predicted (names of SecondaryClassNames()); the rest never.
   std::vector<std::string> secondary_classes = {"wound", "dry", "bud"};
-  std::vector<double> secondary_recall = {1.0, 1.0, 1.0};  // per secondary class: share of its pixels predicted
+  // Per secondary class: share of its true pixels predicted.
+  std::vector<double> secondary_recall = {1.0, 1.0, 1.0};
 
   // The parameters of a preset; InputError naming it and the valid ones.
   static SegmentationParams FromPreset(const std::string& name);

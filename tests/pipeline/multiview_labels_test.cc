@@ -131,7 +131,9 @@ TEST(Multiview, SecondaryFlagsAreVotedFlagByFlag) {
   // An occluded keyframe showing every flag does not vote.
   views.AddFacing({0, 0.4, 0.1}, SemanticClass::kCane, -0.05f);
   const uint8_t all = kSecondaryWound | kSecondaryDry | kSecondaryBud;
-  auto flags = [&](int k, uint8_t bits) { views.stream.frames[size_t(k)].secondary = LabelImage(64, 48, bits); };
+  auto flags = [&](int k, uint8_t bits) {
+    views.stream.frames[size_t(k)].secondary = LabelImage(64, 48, bits);
+  };
   flags(0, kSecondaryBud | kSecondaryDry);
   flags(1, kSecondaryBud);
   flags(2, 0);

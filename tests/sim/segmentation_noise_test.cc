@@ -381,7 +381,8 @@ const SecondaryVine& Vid2CutsVine() {
       if (o.cls == SemanticClass::kTrunk) head = o.skeleton.back().head<3>();
     for (int i = 0; i < 12; ++i) {
       const Vec3 target = head + Vec3(0.15 * std::sin(0.9 * i), 0.0, 0.06 * std::cos(1.7 * i));
-      out.views.push_back(LookAt(target + Vec3(0.1 * std::cos(1.1 * i), 0.4, 0.08 * std::sin(0.6 * i)), target));
+      const Vec3 eye = target + Vec3(0.1 * std::cos(1.1 * i), 0.4, 0.08 * std::sin(0.6 * i));
+      out.views.push_back(LookAt(eye, target));
     }
     return out;
   }();
