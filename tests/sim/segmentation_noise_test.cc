@@ -331,26 +331,28 @@ TEST(SegmentationErrors, SameSeedSameImages) {
   EXPECT_NE(s1.data, s3.data);
 }
 
+// The InputError message of a segmentation block, or "no error".
+std::string ConfigError(const std::string& yaml) {
+  try {
+    ReadConfigNode<SegmentationParams>(YAML::Load(yaml), "exp.yaml", "segmentation");
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(SegmentationParams, BadEntriesAreNamed) {
-  auto message = [](const std::string& yaml) {
-    try {
-      ReadConfigNode<SegmentationParams>(YAML::Load(yaml), "exp.yaml", "segmentation");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  std::string m = message("preset: deeplab\n");
+  std::string m = ConfigError("preset: deeplab\n");
   EXPECT_NE(m.find("deeplab"), std::string::npos) << m;
   EXPECT_NE(m.find("vid2cuts_ddrnet"), std::string::npos) << m;
-  m = message("preset: vid2cuts_ddrnet\nconfusion: ['cane>bud 0.1']\n");
+  m = ConfigError("preset: vid2cuts_ddrnet\nconfusion: ['cane>bud 0.1']\n");
   EXPECT_NE(m.find("cane>bud 0.1"), std::string::npos) << m;
-  m = message("preset: vid2cuts_ddrnet\nconfusion: ['cane>spur 0.9']\n");
+  m = ConfigError("preset: vid2cuts_ddrnet\nconfusion: ['cane>spur 0.9']\n");
   EXPECT_NE(m.find("cane"), std::string::npos) << m;
   EXPECT_NE(m.find("recall"), std::string::npos) << m;
-  m = message("preset: pepper_paper\nclasses: [stem, petiole, leaf, twig]\n");
+  m = ConfigError("preset: pepper_paper\nclasses: [stem, petiole, leaf, twig]\n");
   EXPECT_NE(m.find("twig"), std::string::npos) << m;
-  m = message("preset: pepper_paper\nrecall: [0.9, 0.9]\n");
+  m = ConfigError("preset: pepper_paper\nrecall: [0.9, 0.9]\n");
   EXPECT_NE(m.find("recall"), std::string::npos) << m;
 }
 
@@ -554,26 +556,18 @@ TEST(SecondaryLabels, SeededAndLeaveThePrimaryImagesAlone) {
 }
 
 TEST(SegmentationParams, BadSecondaryEntriesAreNamed) {
-  auto message = [](const std::string& yaml) {
-    try {
-      ReadConfigNode<SegmentationParams>(YAML::Load(yaml), "exp.yaml", "segmentation");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  std::string m = message("secondary_classes: [bud, scar]\nsecondary_recall: [0.1, 0.2]\n");
+  std::string m = ConfigError("secondary_classes: [bud, scar]\nsecondary_recall: [0.1, 0.2]\n");
   EXPECT_NE(m.find("secondary_classes"), std::string::npos) << m;
   EXPECT_NE(m.find("scar"), std::string::npos) << m;
   EXPECT_NE(m.find("wound, dry, bud"), std::string::npos) << m;
-  m = message("secondary_classes: [bud, bud]\nsecondary_recall: [0.1, 0.2]\n");
+  m = ConfigError("secondary_classes: [bud, bud]\nsecondary_recall: [0.1, 0.2]\n");
   EXPECT_NE(m.find("listed twice"), std::string::npos) << m;
-  m = message("secondary_classes: [bud]\n");
+  m = ConfigError("secondary_classes: [bud]\n");
   EXPECT_NE(m.find("secondary_recall (3 values)"), std::string::npos) << m;
-  m = message("secondary_recall: [0.1, 1.5, 0.2]\n");
+  m = ConfigError("secondary_recall: [0.1, 1.5, 0.2]\n");
   EXPECT_NE(m.find("secondary_recall"), std::string::npos) << m;
   EXPECT_NE(m.find("1.5"), std::string::npos) << m;
-  EXPECT_EQ(message("preset: vid2cuts_ddrnet\nsecondary_recall: [0.2, 0.1, 0.05]\n"), "no error");
+  EXPECT_EQ(ConfigError("preset: vid2cuts_ddrnet\nsecondary_recall: [0.2, 0.1, 0.05]\n"), "no error");
 }
 
 }  // namespace
