@@ -15,3 +15,5 @@ pb_add_test(variants_test SOURCES variants_test.cc LIBS prunebench::eval)
 add_dependencies(variants_test prunebench)
 # The pepper paper's stack end to end on pepper_lab (about a minute).
 pb_add_test(pepper_lowest_test SOURCES pepper_lowest_test.cc LIBS prunebench::eval)
+# The Vid2Cuts stack end to end on vid2cuts.yaml (about a minute).
+pb_add_test(vid2cuts_test SOURCES vid2cuts_test.cc LIBS prunebench::eval)
