@@ -56,6 +56,7 @@ class Builder {
     if (g_.root < 0) return graph_;
     Decompose();
     absorbed_.assign(branches_.size(), -1);
+    if (head_knot_ > 0) absorbed_[head_knot_] = 0;
     for (size_t k = 0; k < branches_.size(); ++k) MakeOrgan(int(k));
     const size_t wood = graph_.organs.size();
     for (size_t o = 0; o < wood; ++o) {
@@ -126,6 +127,40 @@ class Builder {
         cur = uint32_t(next);
       }
     }
+    EndRootAtHead();
+  }
+
+  // The root's branch ends at the head, where its wood splits: the first
+  // vertex of its chain at which the branches leaving it hold at least half
+  // the vertices off the chain. The rest of the chain (knot wood winding
+  // through the head) becomes a branch that is part of the root's organ,
+  // and the branches leaving it hang on that.
+  void EndRootAtHead() {
+    std::vector<uint32_t>& chain = branches_[0].chain;
+    const std::set<uint32_t> on_chain(chain.begin(), chain.end());
+    std::vector<int> off(chain.size(), 0);
+    int total = 0;
+    for (size_t k = 0; k < chain.size(); ++k) {
+      for (uint32_t c : children_[chain[k]])
+        if (!on_chain.count(c)) off[k] += subtree_[c];
+      total += off[k];
+    }
+    size_t top = 0;
+    for (int held = 0; top < chain.size(); ++top)
+      if (2 * (held += off[top]) >= total) break;
+    if (top + 1 >= chain.size()) return;
+    std::set<uint32_t> tail(chain.begin() + top + 1, chain.end());
+    Branch knot{std::vector<uint32_t>(chain.begin() + top + 1, chain.end()), 0};
+    chain.resize(top + 1);
+    // The knot goes right after the root (parents before children).
+    for (Branch& b : branches_)
+      if (b.parent > 0) ++b.parent;
+    for (size_t k = 1; k < branches_.size(); ++k) {
+      const int p = g_.parent[branches_[k].chain.front()];
+      if (branches_[k].parent == 0 && p >= 0 && tail.count(uint32_t(p))) branches_[k].parent = 1;
+    }
+    branches_.insert(branches_.begin() + 1, std::move(knot));
+    head_knot_ = 1;
   }
 
   // The organ a branch's vertices join: its own or its nearest ancestor's.
@@ -199,6 +234,14 @@ class Builder {
     return (p.axis.points().front() - root.axis.points().back()).norm() <= head && o.attach_s <= head;
   }
 
+  // True when two-year wood hangs on two-year wood: a shoot grows from a
+  // bud of older wood, so the two rose together from that older wood and
+  // the tree hung one on the other where their points merge.
+  bool OnWoodOfItsAge(const GraphOrgan& o) const {
+    if (o.parent < 0 || graph_.organs[o.parent].parent < 0) return false;
+    return o.wood_age == 2 && graph_.organs[o.parent].wood_age == 2;
+  }
+
   bool IsStub(const Branch& br, SemanticClass cls, const GraphOrgan& parent) const {
     return br.chain.size() < 2 || (cls == parent.cls && Reach(br.chain.front(), parent) < params_.min_branch_length);
   }
@@ -268,8 +311,8 @@ class Builder {
     organ.wood_age = AgeOfClass(organ.cls);
     const std::vector<uint32_t> whole = SameRankTree(br.chain.front());
     Fit(br, whole, &organ);
-    if (AtHead(organ)) {
-      organ.parent = graph_.organs[parent].parent;
+    while (AtHead(organ) || OnWoodOfItsAge(organ)) {
+      organ.parent = graph_.organs[organ.parent].parent;
       Fit(br, whole, &organ);
     }
     if (organ.axis.empty()) return;
@@ -453,6 +496,7 @@ class Builder {
   std::vector<int> subtree_;
   std::vector<Branch> branches_;
   std::vector<int> absorbed_;  // per branch: the organ it is part of, -1 if none yet
+  int head_knot_ = -1;         // branch of the root's chain beyond the head, if any
   std::vector<int> vertex_organ_;
   std::vector<std::vector<uint32_t>> organ_vertices_;  // per wood organ, its vertices
   PlantGraph graph_;

@@ -17,6 +17,18 @@
 //    At the head (the root organ's end) the branches leaving the head's
 //    first branch within head_fork_distance of the root's surface are the
 //    root's children (ours: they fork from the head).
+//  - The head (ours: the paper does not define it): the root's branch ends
+//    at the first vertex of its chain where the branches leaving it hold at
+//    at least half of the vertices off the chain, because that is where the
+//    trunk's wood splits; the chain beyond (knot wood winding through the
+//    head, up to 8 cm of it on rendered vines) is part of the root's organ
+//    but not its axis, and the branches leaving it are the root's.
+//  - Two-year wood hanging on two-year wood hangs on the nearest older
+//    ancestor instead (ours: a shoot grows from a bud of older wood, so two
+//    two-year branches rose together from the older wood and the tree hung
+//    one on the other where their points merge; the two-year wood of a
+//    field_cane_pruned vine rises about 17 cm together from the head to
+//    the wire, more than head_fork_distance).
 //  - Class: the majority of the branch's member points among trunk,
 //    cordon, arm, spur and cane (node points count as cane: nodes sit on
 //    canes). wood_age: cane 1, spur 2 (Vid2Cuts' two-year-old wood), arm,

@@ -136,7 +136,7 @@ TEST(VineOrgans, TrunkTwoYearWoodAndCanes) {
   EXPECT_EQ(Count(g, SemanticClass::kSpur), 2);
   EXPECT_EQ(Count(g, SemanticClass::kCane), 4);
   // Both two-year branches fork from the head, though the tree hangs one
-  // on the other (see WithoutTheHeadForkOneTwoYearBranchHangsOnTheOther).
+  // on the other (see TwoYearWoodOnTwoYearWoodForksFromTheOlderWood).
   int spur = -1;
   for (const GraphOrgan& o : g.organs)
     if (o.cls == SemanticClass::kSpur) {
@@ -152,24 +152,27 @@ TEST(VineOrgans, TrunkTwoYearWoodAndCanes) {
     const GraphOrgan& cane = g.organs[r.cane_of[c]];
     EXPECT_EQ(cane.parent, spur) << "cane " << c;
     EXPECT_EQ(cane.wood_age, 1);
-    EXPECT_NEAR(cane.attach_s, kSpurZ - kHeadZ + r.vine.cane_x[c], 0.005) << "cane " << c;
+    // Where it leaves the two-year wood; along it the fitted axis rounds
+    // the corner where that wood turns from rising along x.
+    const GraphOrgan& on = g.organs[spur];
+    EXPECT_LT((on.axis.PointAt(cane.attach_s) - Vec3(r.vine.cane_x[c], 0, kSpurZ)).norm(), 0.005) << "cane " << c;
+    EXPECT_NEAR(cane.attach_s, kSpurZ - kHeadZ + r.vine.cane_x[c], 0.015) << "cane " << c;
     EXPECT_NEAR(cane.diameter, 2 * kCaneRadius, 0.001) << "cane " << c;
   }
 }
 
-TEST(VineOrgans, WithoutTheHeadForkOneTwoYearBranchHangsOnTheOther) {
+TEST(VineOrgans, TwoYearWoodOnTwoYearWoodForksFromTheOlderWood) {
+  // Without the head fork the tree still hangs one two-year branch on the
+  // other; two-year wood grows from older wood, so both are the trunk's.
   const Result& r = Build();
   VineOrganParams params;
   params.head_fork_distance = 0;
   const PlantGraph g = VineGraphToPlantGraph(r.vine.cloud, r.graph, params, 0.15);
-  int on_trunk = 0, on_spur = 0;
+  int on_trunk = 0, spurs = 0;
   for (const GraphOrgan& o : g.organs)
-    if (o.cls == SemanticClass::kSpur) {
-      on_trunk += o.parent == 0;
-      on_spur += o.parent >= 0 && g.organs[o.parent].cls == SemanticClass::kSpur;
-    }
-  EXPECT_EQ(on_trunk, 1);
-  EXPECT_EQ(on_spur, 1);
+    if (o.cls == SemanticClass::kSpur) ++spurs, on_trunk += o.parent == 0;
+  EXPECT_EQ(spurs, 2);
+  EXPECT_EQ(on_trunk, 2);
 }
 
 TEST(VineOrgans, NodesAlongTheCanesWithBudDirections) {
