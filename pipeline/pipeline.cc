@@ -96,10 +96,14 @@ PipelineParams PipelineParams::FromPreset(const std::string& name) {
     p.registration.method = "pose_graph";
     // Sec. IV-A: 4 sectors, >= 30 % foreground and some stem, the sharpest.
     // The paper keeps min_n..max_n frames per sector by a variance threshold
-    // it does not give; 3 keeps about half the frames of a 2 fps zigzag (6-7
-    // per sector, one sweep each), enough views that every cane is seen.
+    // it does not give. Ours: 6 of the about 17 frames per sector of a 2 fps
+    // zigzag (one sweep each). Measured on vid2cuts.yaml with ideal sensors
+    // (6 episodes, cut F1 at 10 mm): 3 frames 0.34, 6 frames 0.62, 10
+    // frames 0.47; with 3 the cane tips above about 1.3 m are seen from too
+    // few views (the longest cane of episode 0 fused 0.52 of its 0.92 m),
+    // with more the extra views add wood split into spurious side branches.
     p.frames = "keyframes";
-    p.keyframes.frames_per_sector = 3;
+    p.keyframes.frames_per_sector = 6;
     // Sec. IV-C2: each point the most common class over the keyframes in
     // which it is visible.
     p.labels = "multiview";
