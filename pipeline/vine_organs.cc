@@ -242,6 +242,26 @@ class Builder {
     return o.wood_age == 2 && graph_.organs[o.parent].wood_age == 2;
   }
 
+  // The root's axis ends at the first point at the height of its end (the
+  // vertex where its wood splits): the trunk is trained upright, and beyond
+  // that point the tube's slices wind through the knot of the branches
+  // leaving the head.
+  void EndAtHeadHeight(GraphOrgan* root) const {
+    const std::vector<Vec3>& pts = root->axis.points();
+    if (pts.size() < 3 || root->radius.size() != pts.size()) return;
+    const double z = pts.back().z();
+    size_t end = pts.size() - 1;
+    for (size_t k = 1; k < pts.size(); ++k)
+      if (pts[k].z() >= z) {
+        end = k;
+        break;
+      }
+    if (end + 1 >= pts.size()) return;
+    root->axis = Polyline(std::vector<Vec3>(pts.begin(), pts.begin() + end + 1));
+    root->radius.resize(end + 1);
+    root->diameter = 2.0 * Median(root->radius);
+  }
+
   bool IsStub(const Branch& br, SemanticClass cls, const GraphOrgan& parent) const {
     return br.chain.size() < 2 || (cls == parent.cls && Reach(br.chain.front(), parent) < params_.min_branch_length);
   }
@@ -311,6 +331,7 @@ class Builder {
     organ.wood_age = AgeOfClass(organ.cls);
     const std::vector<uint32_t> whole = SameRankTree(br.chain.front());
     Fit(br, whole, &organ);
+    if (parent < 0) EndAtHeadHeight(&organ);
     while (AtHead(organ) || OnWoodOfItsAge(organ)) {
       organ.parent = graph_.organs[organ.parent].parent;
       Fit(br, whole, &organ);
@@ -333,6 +354,7 @@ class Builder {
       }
     }
     if (!all) Fit(br, own, &organ);
+    if (parent < 0) EndAtHeadHeight(&organ);
     br.organ = organ.id;
     organ_vertices_.push_back(br.chain);
     for (uint32_t v : br.chain) vertex_organ_[v] = organ.id;

@@ -22,7 +22,12 @@
 //    at least half of the vertices off the chain, because that is where the
 //    trunk's wood splits; the chain beyond (knot wood winding through the
 //    head, up to 8 cm of it on rendered vines) is part of the root's organ
-//    but not its axis, and the branches leaving it are the root's.
+//    but not its axis, and the branches leaving it are the root's. The
+//    root's fitted axis ends at its first point at the height of that
+//    vertex (ours: the trunk is trained upright, and above that height the
+//    tube's slices wind through the knot of the branches leaving the head,
+//    which moved the head, where the rules measure sides from, by up to
+//    4 cm along x on rendered vines).
 //  - Two-year wood hanging on two-year wood hangs on the nearest older
 //    ancestor instead (ours: a shoot grows from a bud of older wood, so two
 //    two-year branches rose together from the older wood and the tree hung
