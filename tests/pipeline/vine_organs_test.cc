@@ -175,6 +175,34 @@ TEST(VineOrgans, TwoYearWoodOnTwoYearWoodForksFromTheOlderWood) {
   EXPECT_EQ(on_trunk, 2);
 }
 
+TEST(VineOrgans, TheTrunkEndsAtTheHeadNotInItsKnot) {
+  // The synthetic vine with a knot of trunk wood leaving the head sideways
+  // and down (as the old wood of a real head; it may stay a trunk-class
+  // branch of its own): the trunk's axis must still end at the head, where
+  // the two-year wood leaves and the rules measure sides from.
+  Result r;
+  r.vine = MakeVine();
+  Scene knot;
+  knot.tubes.push_back(Tube{{{0, 0, kHeadZ}, {0.05, 0, kHeadZ - 0.01}, {0.07, 0, kHeadZ - 0.05}}, 0.012,
+                            SemanticClass::kTrunk});
+  const SemanticCloud extra = testing::SampleFacing(knot, kEye, 0.0015);
+  r.vine.cloud.insert(r.vine.cloud.end(), extra.begin(), extra.end());
+  r.graph = BuildVineGraph(r.vine.cloud, {});
+  const PlantGraph g = VineGraphToPlantGraph(r.vine.cloud, r.graph, {}, 0.15);
+  ASSERT_FALSE(g.organs.empty());
+  const GraphOrgan& trunk = g.organs[0];
+  EXPECT_EQ(trunk.cls, SemanticClass::kTrunk);
+  EXPECT_NEAR(trunk.axis.points().back().z(), kHeadZ, 0.03);
+  EXPECT_NEAR(trunk.axis.points().back().x(), 0.0, 0.01);
+  int spurs = 0;
+  for (const GraphOrgan& o : g.organs)
+    if (o.cls == SemanticClass::kSpur) {
+      ++spurs;
+      EXPECT_EQ(o.parent, 0) << "organ " << o.id;
+    }
+  EXPECT_EQ(spurs, 2);
+}
+
 TEST(VineOrgans, NodesAlongTheCanesWithBudDirections) {
   const Result& r = Build();
   const PlantGraph& g = r.plant;
