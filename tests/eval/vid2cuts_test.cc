@@ -11,9 +11,16 @@ namespace {
 
 constexpr const char* kVid2Cuts = PB_SOURCE_DIR "/scenes/experiments/vid2cuts.yaml";
 
-// Measured: see the test.
-constexpr double kMinF1 = 0.0;
-constexpr double kMinScenario = 0.0;
+// The issue asks F1 >= 0.9 and scenario agreement >= 0.9 with ideal
+// sensors; measured on these 3 vines: F1 0.667 (P 0.71, R 0.63), scenario
+// agreement 2 of 3 (6 vines: F1 0.61, 5 of 6). The shortfall, by stage
+// (README "The stacks under test"): keyframes fuse 24 of 69 frames and the
+// cane tips seen from few of them come out short; the vine graph breaks a
+// cane into pieces or follows one cane into another where they cross or
+// run close; then the ranking picks another future spur or fruiting cane
+// and its cuts land on the wrong cane. These floors guard what there is.
+constexpr double kMinF1 = 0.6;
+constexpr double kMinScenario = 0.6;
 
 const std::vector<std::string> kIdeal = {"camera.preset=ideal", "segmentation.preset=perfect",
                                          "pose.preset=true", "reference=none"};
