@@ -42,6 +42,13 @@ Json OrgansJson(const pipeline::PipelineResult& result) {
       e["skeleton"] = skeleton;
       e["diameter"] = o.diameter;
     }
+    // What the gentle-pruning rules read, where the graph knows it (the
+    // Vid2Cuts graph), with plant.json's field names.
+    if (o.wood_age > 0) e["wood_age"] = o.wood_age;
+    if (o.dry) e["dry"] = true;
+    if (o.broken) e["broken"] = true;
+    if (o.basal) e["basal"] = true;
+    if (!o.bud_direction.isZero(0.0)) e["bud_direction"] = Vec3ToJson(o.bud_direction);
     organs.push_back(e);
   }
   j["organs"] = organs;
