@@ -14,6 +14,10 @@
 # Poses: a handheld camera tracked by visual SLAM (`handheld_slam`), which
 # the stack refines with its pose-graph registration, our stand-in for the
 # paper's structure from motion.
+# Measured (3 vines): cut F1 0.040, grades 0 / 38.7 / 25.8 / 35.5 %,
+# scenario agreement 1 of 3; with ideal sensors F1 0.667, grades 52.9 /
+# 29.4 / 5.9 / 11.8 %, 2 of 3 (README "The stacks under test", stage by
+# stage). Runs in about 90 s with its ideal-sensor reference.
 name: vid2cuts
 seed: 1
 episodes: 3
