@@ -9,7 +9,7 @@
 add_library(prunebench_pipeline
   axis_frames.cc backproject.cc branch_tracing.cc circle_fit.cc clustering.cc crop_paths.cc crossings.cc
   hdbscan.cc image_components.cc lateral_thickness.cc lowest_region.cc multiview_labels.cc neighbors.cc
-  organ_graph.cc petioles.cc pipeline.cc pruning_regions_2d.cc registration.cc tube_fit.cc vine_crossings.cc vine_graph.cc vine_organs.cc vinum_graph.cc
+  organ_graph.cc cane_nodes.cc petioles.cc pipeline.cc pruning_regions_2d.cc registration.cc tube_fit.cc vine_crossings.cc vine_graph.cc vine_organs.cc vinum_graph.cc
   voxel_fusion.cc wood_tree.cc)
 # Ceres optimises the registration's pose graph; its headers stay in pose_graph.cc.
 find_package(Ceres REQUIRED)

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iterator>
 #include <string>
-#include <string_view>
 #include <tuple>
 
 #include "core/error.h"
@@ -18,12 +17,13 @@ void CheckKeyframe(const SensorStream& stream, int k) {
                      std::to_string(stream.frames.size()) + "-frame stream");
   const SensorFrame& f = stream.frames[size_t(k)];
   const CameraIntrinsics& cam = stream.camera;
+  // A frame may have no secondary image at all: then it is the camera's size.
+  const int sw = f.secondary.empty() ? cam.width : f.secondary.width;
+  const int sh = f.secondary.empty() ? cam.height : f.secondary.height;
   for (const auto& [name, w, h] : {std::tuple{"depth", f.depth.width, f.depth.height},
                                    std::tuple{"segmentation", f.segmentation.width, f.segmentation.height},
-                                   std::tuple{"secondary", f.secondary.width, f.secondary.height}}) {
-    // A frame may have no secondary image at all.
-    const bool absent = name == std::string_view("secondary") && f.secondary.empty();
-    if ((w != cam.width || h != cam.height) && !absent)
+                                   std::tuple{"secondary", sw, sh}}) {
+    if (w != cam.width || h != cam.height)
       throw InputError("multi-view labels: keyframe " + std::to_string(k) + " has a " +
                        std::to_string(w) + "x" + std::to_string(h) + " " + name + " image but the camera is " +
                        std::to_string(cam.width) + "x" + std::to_string(cam.height));

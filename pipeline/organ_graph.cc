@@ -8,6 +8,7 @@
 
 #include "core/stats.h"
 #include "pipeline/branch_tracing.h"
+#include "pipeline/cane_nodes.h"
 #include "pipeline/neighbors.h"
 #include "pipeline/tube_fit.h"
 
@@ -479,23 +480,17 @@ void AddNodes(const std::vector<Instance>& instances, const GraphBuild& g,
               const std::vector<int>& new_id, PlantGraph* graph) {
   const GraphParams& params = g.params;
   std::vector<GraphOrgan>& organs = graph->organs;
-  struct NodeCandidate {
-    int cane = -1;
-    Vec3 sum = Vec3::Zero();
-    int n = 0;
-    double s = 0.0;
-  };
-  std::vector<NodeCandidate> candidates;
+  std::vector<CaneNode> candidates;
   std::vector<int> all_canes;
   for (const GraphOrgan& o : organs)
     if (o.cls == SemanticClass::kCane) all_canes.push_back(o.id);
   for (const Instance& inst : instances) {
     if (inst.cls != SemanticClass::kNode || double(inst.points.size()) < params.node_min_points)
       continue;
-    NodeCandidate c;
+    CaneNode c;
     for (const Vec3f& p : inst.points) c.sum += p.cast<double>();
-    c.n = int(inst.points.size());
-    const Vec3 centroid = c.sum / c.n;
+    c.n = inst.points.size();
+    const Vec3 centroid = c.sum / double(c.n);
     std::vector<int> own;
     if (inst.cane_id >= 0)
       for (int d : g.drafts_of_instance[inst.cane_id]) {
@@ -519,22 +514,9 @@ void AddNodes(const std::vector<Instance>& instances, const GraphBuild& g,
     }
     if (c.cane >= 0) candidates.push_back(c);
   }
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-    return a.cane != b.cane ? a.cane < b.cane : a.s < b.s;
-  });
-  std::vector<NodeCandidate> merged;
-  for (const NodeCandidate& c : candidates) {
-    if (!merged.empty() && merged.back().cane == c.cane &&
-        c.s - merged.back().s < params.node_merge_distance) {
-      NodeCandidate& m = merged.back();
-      m.sum += c.sum;
-      m.n += c.n;
-      m.s = organs[m.cane].axis.Project(m.sum / m.n);
-      continue;
-    }
-    merged.push_back(c);
-  }
-  for (const NodeCandidate& c : merged) {
+  const std::vector<CaneNode> merged =
+      MergeCaneNodes(std::move(candidates), organs, params.node_merge_distance);
+  for (const CaneNode& c : merged) {
     GraphOrgan node;
     node.id = int(organs.size());
     node.cls = SemanticClass::kNode;

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/stats.h"
+#include "pipeline/cane_nodes.h"
 #include "pipeline/disjoint_sets.h"
 #include "pipeline/tube_fit.h"
 
@@ -372,14 +373,6 @@ class Builder {
     return false;
   }
 
-  struct NodeDraft {
-    int cane = -1;
-    double s = 0.0;
-    Vec3 sum = Vec3::Zero();  // of its points, for merging
-    size_t n = 0;
-    bool basal = false;
-  };
-
   void AddNodes() {
     const size_t nv = g_.vertices.size();
     std::vector<char> in_tree(nv, 0);
@@ -395,10 +388,10 @@ class Builder {
     for (uint32_t v : g_.order)
       if (is_node(v)) clusters[sets.Find(v)].push_back(v);
 
-    std::vector<NodeDraft> drafts;
+    std::vector<CaneNode> drafts;
     std::map<int, std::set<uint32_t>> bud_points;  // per cane
     for (const auto& [root, vertices] : clusters) {
-      NodeDraft d;
+      CaneNode d;
       std::map<int, size_t> owners;
       for (uint32_t v : vertices) {
         for (uint32_t m : g_.vertices[v].members) d.sum += cloud_[m].p.cast<double>(), ++d.n;
@@ -436,31 +429,18 @@ class Builder {
       std::sort(basal.begin(), basal.end());
       for (size_t k = 0; k < basal.size(); ++k) {
         if (k == 0 || basal[k].first - basal[k - 1].first >= params_.node_merge_distance)
-          drafts.push_back(NodeDraft{int(o), 0.0, Vec3::Zero(), 0, true});
-        NodeDraft& d = drafts.back();
+          drafts.push_back(CaneNode{int(o), 0.0, Vec3::Zero(), 0, true});
+        CaneNode& d = drafts.back();
         d.sum += cloud_[basal[k].second].p.cast<double>();
         ++d.n;
         d.s = cane.axis.Project(d.sum / double(d.n));
       }
     }
     // One node per cluster along each cane.
-    std::stable_sort(drafts.begin(), drafts.end(), [](const NodeDraft& a, const NodeDraft& b) {
-      return a.cane != b.cane ? a.cane < b.cane : a.s < b.s;
-    });
-    std::vector<NodeDraft> merged;
-    for (const NodeDraft& d : drafts) {
-      if (!merged.empty() && merged.back().cane == d.cane && merged.back().basal == d.basal &&
-          d.s - merged.back().s < params_.node_merge_distance) {
-        NodeDraft& m = merged.back();
-        m.sum += d.sum;
-        m.n += d.n;
-        m.s = graph_.organs[m.cane].axis.Project(m.sum / double(m.n));
-        continue;
-      }
-      merged.push_back(d);
-    }
+    const std::vector<CaneNode> merged =
+        MergeCaneNodes(std::move(drafts), graph_.organs, params_.node_merge_distance);
     const size_t first = graph_.organs.size();
-    for (const NodeDraft& d : merged) {
+    for (const CaneNode& d : merged) {
       const GraphOrgan& cane = graph_.organs[d.cane];
       GraphOrgan node;
       node.id = int(graph_.organs.size());
